@@ -70,7 +70,11 @@ add_library(evogait_bench
 target_include_directories(evogait_bench PUBLIC bench)
 target_link_libraries(evogait_bench PUBLIC evogait PRIVATE Eigen3::Eigen fmt::fmt mujoco::mujoco)
 
-add_executable(evogait_cli src/cli/main.cpp)
+add_executable(evogait_cli
+  src/cli/main.cpp
+  src/cli/learn_cmd.cpp
+  src/cli/bench_cmd.cpp
+)
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)
 target_link_libraries(evogait_cli PRIVATE evogait evogait_bench CLI11::CLI11 fmt::fmt)
 

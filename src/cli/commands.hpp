@@ -1,0 +1,14 @@
+// The commands of the evogait program, one source file each (src/cli/<command>_cmd.cpp). Each
+// Add* registers its subcommand; its callback sets `status` (0 on success) and throws
+// std::invalid_argument for bad input, which main() turns into one line and exit status 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace evogait::cli {
+
+void AddLearn(CLI::App& app, int& status);
+void AddBenchOptimizers(CLI::App& bench, int& status);
+void AddBenchThroughput(CLI::App& bench, int& status);
+
+}  // namespace evogait::cli
