@@ -98,6 +98,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/bench/optimizers_bench_test.cpp
     tests/sim/robot_test.cpp
     tests/sim/episode_test.cpp
+    tests/gait/gait_test.cpp
     tests/gait/oscillator_test.cpp
     tests/gait/cpg_test.cpp
     tests/gait/fourier_test.cpp

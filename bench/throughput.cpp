@@ -60,7 +60,7 @@ nlohmann::json RunThroughput(const ThroughputOptions& options, std::ostream* pro
                                 : !robot->defaults().gait.empty() ? robot->defaults().gait
                                                                   : "oscillator";
   std::shared_ptr<const Gait> gait = MakeGait(gait_name);
-  const SearchSpace space = gait->Space(*robot);
+  const SearchSpace space = StartingSpace(*gait, *robot);
   const Genome genome = space.Initial();
 
   EpisodeSettings settings;

@@ -55,4 +55,9 @@ std::unique_ptr<Gait> MakeGait(const std::string& name,
                                const nlohmann::json& settings = nlohmann::json::object());
 std::vector<std::string> GaitNames();
 
+// The gait's space on this robot, starting from the robot's designed genome when robot.toml
+// has one ([defaults.start.GAIT]). Throws std::invalid_argument naming the file and line of a
+// parameter the space lacks or a value outside its bounds, or of an unknown gait name.
+SearchSpace StartingSpace(const Gait& gait, const Robot& robot);
+
 }  // namespace evogait

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,9 +50,19 @@ struct ImuMounting {
   double forward_sign = 1, left_sign = 1, up_sign = 1;
 };
 
+// One value of a gait's starting genome from robot.toml's [defaults.start.GAIT] table.
+struct StartValue {
+  std::string parameter;  // a parameter name of the gait's search space on this robot
+  double value = 0;       // in the gait's own units
+  std::string where;      // "robots/x/robot.toml:12", for error messages
+};
+
 struct RobotDefaults {
   std::string gait, fitness, optimizer;
   double episode_s = 0;  // episode length for `evogait learn` (0: EpisodeSettings' 10 s)
+  // Starting genomes by gait name: a designed gait to learn from instead of the gait's generic
+  // initial values (parameters not named keep theirs).
+  std::map<std::string, std::vector<StartValue>> start;
 };
 
 // A robot: one loaded MuJoCo model (shared, read-only once loaded) plus what robot.toml says

@@ -290,7 +290,7 @@ LearnResult Learn(const LearnConfig& config,
   task.fitness = MakeFitness(result.fitness, config.fitness_settings);
   task.episode = config.episode;
   if (!config.episode_duration_set && d.episode_s > 0) task.episode.duration = d.episode_s;
-  const SearchSpace space = task.gait->Space(*robot);
+  const SearchSpace space = StartingSpace(*task.gait, *robot);
   for (const Parameter& p : space.parameters()) result.parameter_names.push_back(p.name);
   // Optimizers search the unit box, so that sigma0 and mutation widths mean the same on every
   // gait (issue #3: "parameters normalized to [0, 1] by their bounds").

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "gait_internal.hpp"
@@ -85,6 +86,40 @@ std::vector<std::string> GaitNames() {
   std::vector<std::string> names;
   for (const Entry& e : kGaits) names.emplace_back(e.name);
   return names;
+}
+
+SearchSpace StartingSpace(const Gait& gait, const Robot& robot) {
+  const std::vector<std::string> names = GaitNames();
+  for (const auto& [name, values] : robot.defaults().start) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      throw std::invalid_argument(
+          fmt::format("{}: [defaults.start.{}]: unknown gait '{}'; valid: {}",
+                      values.empty() ? "robot.toml" : values.front().where, name, name,
+                      fmt::join(names, ", ")));
+    }
+  }
+  SearchSpace space = gait.Space(robot);
+  const auto it = robot.defaults().start.find(gait.name());
+  if (it == robot.defaults().start.end()) return space;
+  std::vector<Parameter> params = space.parameters();
+  for (const StartValue& v : it->second) {
+    auto p = std::find_if(params.begin(), params.end(),
+                          [&](const Parameter& q) { return q.name == v.parameter; });
+    if (p == params.end()) {
+      std::vector<std::string> valid;
+      for (const Parameter& q : params) valid.push_back(q.name);
+      throw std::invalid_argument(fmt::format(
+          "{}: [defaults.start.{}] '{}' is not a parameter of gait '{}' on robot '{}'; valid: {}",
+          v.where, gait.name(), v.parameter, gait.name(), robot.name(), fmt::join(valid, ", ")));
+    }
+    if (!(v.value >= p->lo && v.value <= p->hi)) {
+      throw std::invalid_argument(
+          fmt::format("{}: [defaults.start.{}] '{}' must be in [{}, {}], got {}", v.where,
+                      gait.name(), v.parameter, p->lo, p->hi, v.value));
+    }
+    p->init = v.value;
+  }
+  return SearchSpace(std::move(params));
 }
 
 namespace gait_internal {

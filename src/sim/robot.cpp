@@ -496,7 +496,7 @@ class RobotLoader {
     if (const toml::node* dn = root.get("defaults")) {
       const toml::table* t = dn->as_table();
       if (!t) Fail("'defaults' must be a table", dn);
-      CheckKeys(*t, "defaults", {}, /*strict=*/false);
+      CheckKeys(*t, "defaults", {"gait", "fitness", "optimizer", "episode_s", "start"});
       robot_->defaults_.gait = String(*t, "defaults", "gait", false);
       robot_->defaults_.fitness = String(*t, "defaults", "fitness", false);
       robot_->defaults_.optimizer = String(*t, "defaults", "optimizer", false);
@@ -504,6 +504,7 @@ class RobotLoader {
       if (robot_->defaults_.episode_s < 0) {
         Fail("[defaults] 'episode_s' must be > 0", t->get("episode_s"));
       }
+      ReadStart(*t);
     }
     robot_->total_mass_ = mj_getTotalmass(m_);
     return std::shared_ptr<const Robot>(robot_.release());
@@ -651,6 +652,33 @@ class RobotLoader {
         for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
         Fail(Section(table) + "unknown key '" + std::string(key.str()) + "' (known: " + list + ")",
              &value);
+      }
+    }
+  }
+
+  // [defaults.start.GAIT]: parameter = value tables (checked against the gait's space when a
+  // run uses that gait, since the robot does not know the gaits).
+  void ReadStart(const toml::table& defaults) {
+    const toml::node* sn = defaults.get("start");
+    if (!sn) return;
+    const toml::table* start = sn->as_table();
+    if (!start) Fail("[defaults] 'start' must be a table of [defaults.start.GAIT] tables", sn);
+    for (auto&& [gait, node] : *start) {
+      std::string section = "defaults.start.";
+      section += gait.str();
+      const toml::table* values = node.as_table();
+      if (!values) Fail("'" + section + "' must be a table of parameter = value", &node);
+      std::vector<StartValue>& out = robot_->defaults_.start[std::string(gait.str())];
+      for (auto&& [key, v] : *values) {
+        StartValue sv;
+        sv.parameter = std::string(key.str());
+        sv.value = Number(*values, section, sv.parameter, 0);
+        sv.where = file_;
+        if (v.source().begin.line > 0) {
+          sv.where += ':';
+          sv.where += std::to_string(v.source().begin.line);
+        }
+        out.push_back(sv);
       }
     }
   }

@@ -80,6 +80,25 @@ TEST(Robot, LoadsAndResolvesEveryName) {
   EXPECT_EQ(robot->toml_text(), test::kTinyToml);
 }
 
+TEST(Robot, DefaultsRefuseUnknownKeysAndReadStartTables) {
+  const std::string typo = std::string(test::kTinyToml) + "[defaults.strat.oscillator]\nx = 1\n";
+  const std::string error = ErrorOf(test::TinyMjcf(), typo);
+  EXPECT_NE(error.find("[defaults] unknown key 'strat' (known: gait, fitness, optimizer, "
+                       "episode_s, start)"),
+            std::string::npos)
+      << error;
+  const std::string toml =
+      std::string(test::kTinyToml) + "[defaults.start.oscillator]\nperiod_s = 0.5\n";
+  const auto robot = Robot::FromStrings(test::TinyMjcf(), toml);
+  const auto& start = robot->defaults().start;
+  ASSERT_EQ(start.count("oscillator"), 1u);
+  ASSERT_EQ(start.at("oscillator").size(), 1u);
+  EXPECT_EQ(start.at("oscillator")[0].parameter, "period_s");
+  EXPECT_EQ(start.at("oscillator")[0].value, 0.5);
+  EXPECT_EQ(start.at("oscillator")[0].where,
+            "robot.toml:" + std::to_string(LineOf(toml, "period_s = 0.5")));
+}
+
 TEST(Robot, MissingJointNamesFileKeyAndName) {
   const std::string toml = Replace(test::kTinyToml, "joints = [\"fl_hip\", \"fl_knee\"]",
                                    "joints = [\"fl_hip\", \"fl_kne\"]");

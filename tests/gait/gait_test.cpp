@@ -1,0 +1,76 @@
+// The gait registry and the robot's designed starting genomes ([defaults.start.GAIT]).
+#include "evogait/gait.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "../sim/test_models.hpp"
+#include "../test_util.hpp"
+
+namespace evogait {
+namespace {
+
+double InitOf(const SearchSpace& space, const std::string& name) {
+  const auto& p = space.parameters();
+  const auto it =
+      std::find_if(p.begin(), p.end(), [&](const Parameter& q) { return q.name == name; });
+  EXPECT_NE(it, p.end()) << name;
+  return it == p.end() ? 0 : it->init;
+}
+
+// The tiny robot's robot.toml with a [defaults.start.GAIT] table appended.
+std::shared_ptr<const Robot> TinyWith(const std::string& start) {
+  return Robot::FromStrings(test::TinyMjcf(), std::string(test::kTinyToml) + start);
+}
+
+TEST(StartingSpace, NamedValuesBecomeTheInitialGenomeOthersKeepTheGaits) {
+  const auto gait = MakeGait("oscillator");
+  const auto plain = Robot::FromStrings(test::TinyMjcf(), test::kTinyToml);
+  const auto robot = TinyWith("[defaults.start.oscillator]\nfl_hip_A_rad = 0.3\nperiod_s = 0.45\n");
+  const SearchSpace generic = gait->Space(*plain);
+  const SearchSpace start = StartingSpace(*gait, *robot);
+  ASSERT_EQ(start.dim(), generic.dim());
+  EXPECT_DOUBLE_EQ(InitOf(start, "fl_hip_A_rad"), 0.3);
+  EXPECT_DOUBLE_EQ(InitOf(start, "period_s"), 0.45);
+  for (size_t i = 0; i < start.dim(); ++i) {
+    EXPECT_EQ(start[i].lo, generic[i].lo);
+    EXPECT_EQ(start[i].hi, generic[i].hi);
+    if (start[i].name != "fl_hip_A_rad" && start[i].name != "period_s") {
+      EXPECT_EQ(start[i].init, generic[i].init) << start[i].name;
+    }
+  }
+}
+
+TEST(StartingSpace, UnknownParameterNamesTheFileLineAndTheValidNames) {
+  const auto robot = TinyWith("[defaults.start.oscillator]\nfl_hip_amp = 0.3\n");
+  const std::string toml = std::string(test::kTinyToml) + "[defaults.start.oscillator]\n";
+  const int line = 1 + static_cast<int>(std::count(toml.begin(), toml.end(), '\n'));
+  const std::string error = test::ErrorOf([&] { StartingSpace(*MakeGait("oscillator"), *robot); });
+  EXPECT_EQ(error.substr(0, error.find("; valid:")),
+            "robot.toml:" + std::to_string(line) +
+                ": [defaults.start.oscillator] 'fl_hip_amp' is not a parameter of gait "
+                "'oscillator' on robot 'tiny'");
+  EXPECT_NE(error.find("; valid: fl_hip_C_rad, fl_hip_A_rad, fl_hip_phi_rad,"), std::string::npos);
+}
+
+TEST(StartingSpace, ValueOutsideTheBoundsIsRefused) {
+  const auto robot = TinyWith("[defaults.start.oscillator]\nperiod_s = 9.0\n");
+  const std::string error = test::ErrorOf([&] { StartingSpace(*MakeGait("oscillator"), *robot); });
+  EXPECT_NE(error.find(": [defaults.start.oscillator] 'period_s' must be in [0.2, 2], got 9"),
+            std::string::npos)
+      << error;
+}
+
+TEST(StartingSpace, UnknownGaitNameIsRefused) {
+  const auto robot = TinyWith("[defaults.start.oscilator]\nperiod_s = 0.5\n");
+  const std::string error = test::ErrorOf([&] { StartingSpace(*MakeGait("oscillator"), *robot); });
+  EXPECT_NE(error.find(": [defaults.start.oscilator]: unknown gait 'oscilator'; valid: "
+                       "command-string, cpg, fourier, locus, oscillator"),
+            std::string::npos)
+      << error;
+}
+
+}  // namespace
+}  // namespace evogait
