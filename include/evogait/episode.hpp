@@ -53,6 +53,8 @@ struct Metrics {
   double torso_forward = 0;   // m, torso displacement along forward
   double foot_forward = 0;    // m, seed 002's delta: furthest foot in ground contact
   double mean_speed = 0;      // m/s, torso_forward / duration
+  double trial_speed = 0;     // m/s, torso_forward / the trial's planned length: a fall stops
+                              // the progress but not the clock (no lunging and falling)
   double lateral_drift = 0;   // m, torso displacement sideways (signed, left +)
   double heading_change = 0;  // rad, yaw at the end minus yaw at the start
   // Torso attitude: series statistics (rad).

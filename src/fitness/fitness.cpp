@@ -190,12 +190,14 @@ class Tracking final : public Fitness {
   double speed_, kp_, kd_;
 };
 
+// The forward speed over the whole trial: a gait that lunges and falls keeps only what it
+// covered before the fall.
 class Speed final : public Fitness {
  public:
   explicit Speed(Realism realism) : Fitness("speed", 1, realism, {}) {}
 
  private:
-  double DoScore(const Metrics& m) const override { return m.mean_speed; }
+  double DoScore(const Metrics& m) const override { return m.trial_speed; }
   nlohmann::json DoSettings() const override { return nlohmann::json::object(); }
 };
 
@@ -206,7 +208,7 @@ class CostOfTransport final : public Fitness {
 
  private:
   double DoScore(const Metrics& m) const override {
-    return m.mean_speed / (1.0 + m.cost_of_transport);
+    return m.trial_speed / (1.0 + m.cost_of_transport);
   }
   nlohmann::json DoSettings() const override { return nlohmann::json::object(); }
 };

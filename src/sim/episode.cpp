@@ -127,6 +127,7 @@ nlohmann::json Metrics::ToJson() const {
       {"torso_forward", FiniteOrNull(torso_forward)},
       {"foot_forward", FiniteOrNull(foot_forward)},
       {"mean_speed", FiniteOrNull(mean_speed)},
+      {"trial_speed", FiniteOrNull(trial_speed)},
       {"lateral_drift", FiniteOrNull(lateral_drift)},
       {"heading_change", FiniteOrNull(heading_change)},
       {"roll_mean", FiniteOrNull(roll_mean)},
@@ -579,6 +580,8 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   out.lateral_drift = last_y - y0;
   out.foot_forward = foot_forward;
   out.mean_speed = out.duration > 0 ? out.torso_forward / out.duration : 0.0;
+  const double planned = std::max(settings.duration, out.duration);
+  out.trial_speed = planned > 0 ? out.torso_forward / planned : 0.0;
   out.heading_change = yaw_unwrapped - yaw_start;
   out.roll_mean = roll.mean;
   out.roll_var = roll.Var();
@@ -611,11 +614,11 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   if (out.unstable) {
     // Whatever the diverged state says is meaningless: keep it finite for the JSON and the
     // fitness (which penalizes the flag).
-    for (double* v :
-         {&out.torso_forward, &out.foot_forward, &out.mean_speed, &out.lateral_drift,
-          &out.heading_change, &out.roll_mean, &out.roll_var, &out.pitch_mean, &out.pitch_var,
-          &out.yaw_var, &out.max_tilt, &out.theta, &out.mean_torso_height, &out.energy,
-          &out.cost_of_transport, &out.peak_torque, &out.foot_clearance, &out.foot_slip_speed}) {
+    for (double* v : {&out.torso_forward, &out.foot_forward, &out.mean_speed, &out.trial_speed,
+                      &out.lateral_drift, &out.heading_change, &out.roll_mean, &out.roll_var,
+                      &out.pitch_mean, &out.pitch_var, &out.yaw_var, &out.max_tilt, &out.theta,
+                      &out.mean_torso_height, &out.energy, &out.cost_of_transport, &out.peak_torque,
+                      &out.foot_clearance, &out.foot_slip_speed}) {
       if (!std::isfinite(*v)) *v = 0;
     }
   }

@@ -16,6 +16,7 @@ Metrics Walk(double delta, double theta) {
   m.foot_forward = delta;
   m.torso_forward = delta;
   m.mean_speed = delta / 10;
+  m.trial_speed = delta / 10;
   m.theta = theta;
   m.foot_clearance = 0.02;
   return m;
@@ -84,6 +85,18 @@ TEST(FitnessTest, UnstableEpisodesGetThePenaltyAndTheFlag) {
   EvaluationFlags flags;
   EXPECT_EQ(f->ScoreOne(m, &flags), Fitness::kUnstableFitness);
   EXPECT_TRUE(flags.unstable);
+}
+
+TEST(FitnessTest, SpeedCountsTheWholeTrialSoLungingAndFallingDoesNotPay) {
+  auto f = MakeFitness("speed");
+  const Metrics walk = Walk(2.0, 0);  // 0.2 m/s for the 10 s trial
+  Metrics lunge = Walk(0.5, 0);       // 0.5 m in 1 s, then a fall
+  lunge.duration = 1;
+  lunge.mean_speed = 0.5;
+  lunge.trial_speed = 0.05;
+  lunge.fell = true;
+  EXPECT_DOUBLE_EQ(f->ScoreOne(walk), 0.2);
+  EXPECT_DOUBLE_EQ(f->ScoreOne(lunge), 0.05);
 }
 
 TEST(FitnessTest, TrackingIsSeed001Equation5) {

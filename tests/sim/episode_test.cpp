@@ -132,6 +132,8 @@ TEST(Episode, TippedOverRobotHasFallen) {
   EXPECT_NEAR(m.time_to_fall, 0, 1e-9);
   // Stopped once the fall lasted min_duration_s (0.2 s).
   EXPECT_NEAR(m.duration, 0.2, 1e-9);
+  // The trial's speed divides by the whole planned trial, not by the time until the fall.
+  EXPECT_NEAR(m.trial_speed, m.torso_forward / 3, 1e-12);
   EXPECT_GT(m.max_tilt, 1.0);
   EXPECT_GT(m.non_foot_contact, 0.5);
 
@@ -177,7 +179,8 @@ torso_height_m = 0.02
   EXPECT_NEAR(m.torso_forward, 0.4, 0.02);
   EXPECT_NEAR(m.foot_forward, m.torso_forward, 1e-9);
   EXPECT_NEAR(m.mean_speed, 0.2, 0.01);
-  EXPECT_NEAR(m.foot_slip_speed, 0.2, 0.02);  // the pad slides: all of its speed is slip
+  EXPECT_NEAR(m.trial_speed, m.mean_speed, 1e-12);  // no fall: the same
+  EXPECT_NEAR(m.foot_slip_speed, 0.2, 0.02);        // the pad slides: all of its speed is slip
   EXPECT_EQ(m.foot_contact_share[0], 1.0);
   EXPECT_GT(m.cost_of_transport, 0);
 }
