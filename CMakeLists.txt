@@ -27,6 +27,7 @@ find_package(fmt REQUIRED)
 # MuJoCo 2.2.2's CMake config refers to libqhull's headers: libqhull-dev must be installed.
 find_package(mujoco REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 configure_file(include/evogait/version.hpp.in ${CMAKE_BINARY_DIR}/generated/evogait/version.hpp @ONLY)
 
@@ -53,10 +54,11 @@ add_library(evogait
   src/fitness/fitness.cpp
   src/eval/evaluator.cpp
   src/eval/learn.cpp
+  src/store/store.cpp
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
-                      PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus)
+                      PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus SQLite::SQLite3)
 # Built-in robots are found under the source tree's robots/ unless EVOGAIT_DATA points
 # elsewhere.
 target_compile_definitions(evogait PRIVATE EVOGAIT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -83,6 +83,9 @@ struct Metrics {
   TrackingMoments tracking;
 
   nlohmann::json ToJson() const;
+  // The inverse of ToJson() (null reads back as NaN; the tracking moments are not in the JSON
+  // and stay zero). The run store reloads the best evaluation with it when a run resumes.
+  static Metrics FromJson(const nlohmann::json& j);
 };
 
 // A recorded episode, for replay and the report (issue #5).

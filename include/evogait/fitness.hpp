@@ -34,6 +34,7 @@ struct EvaluationFlags {
   bool fell = false, crawling = false, shuffling = false, sliding = false, straining = false;
   bool unstable = false;
   nlohmann::json ToJson() const;
+  static EvaluationFlags FromJson(const nlohmann::json& j);
 };
 
 // A fitness function over the metrics of a candidate's episodes; always maximized. An

@@ -33,6 +33,11 @@ struct LearnConfig {
   nlohmann::json fitness_settings = nlohmann::json::object();
   EpisodeSettings episode;
   bool episode_duration_set = false;  // --set episode.duration given: the robot's default yields
+  // --init-from RUN: the genome (gait units) every optimizer starts from instead of the gait's
+  // own initial values, with the parameter names it was recorded under (they must match).
+  Genome initial_genome;
+  std::vector<std::string> initial_names;
+  int64_t init_from = 0;  // the run it came from (recorded; 0: none)
 
   // Sized so that the default run takes about a minute on a 2-core machine.
   static constexpr int64_t kDefaultBudget = 1800;
@@ -48,6 +53,9 @@ struct LearnConfig {
   void LoadToml(const std::string& path);
   // The resolved configuration as JSON (recorded with a run).
   nlohmann::json ToJson() const;
+  // The inverse of ToJson() (the "resolved" block, if present, is ignored): how `evogait
+  // resume` and `replay` read a recorded configuration.
+  static LearnConfig FromJson(const nlohmann::json& j);
 };
 
 struct GenerationReport {
@@ -81,10 +89,81 @@ struct LearnResult {
   nlohmann::json Summary() const;
 };
 
+// What the loop carries from one generation to the next besides the optimizer: with the
+// optimizer's State() it is the whole checkpoint a run resumes from.
+struct LearnLoopState {
+  bool have_best = false;
+  Genome best_genome;  // gait units
+  Evaluation best;     // metrics as Metrics::ToJson() carries them
+  int64_t evaluations = 0, episodes = 0, unstable = 0;
+  double wall_s = 0;  // accumulated over every process that worked on the run
+
+  nlohmann::json ToJson() const;
+  static LearnLoopState FromJson(const nlohmann::json& j);
+};
+
+// Everything worth recording about one generation, handed to LearnHooks::record after the
+// optimizer has been told and before the loop goes on.
+struct GenerationRecord {
+  const GenerationReport& report;
+  const std::vector<Genome>& normalized;  // as the optimizer asked them (unit box)
+  const std::vector<Genome>& genomes;     // the same in the gait's units
+  const std::vector<Evaluation>& evaluations;
+  const nlohmann::json& optimizer_state;  // Optimizer::State() after Tell(), RNG included
+  const LearnLoopState& loop;             // after this generation
+  // Non-empty: the run stops after this generation (recorded in the same transaction, so a
+  // run killed right after it never resumes into an extra generation).
+  const std::vector<std::string>& stop_reasons;
+};
+
+// Where a resumed run starts: the robot as recorded, the last complete generation's optimizer
+// state and loop state, and the log so far.
+struct LearnCheckpoint {
+  std::string robot_name, model_text, toml_text;  // toml_text empty: a --model run (inferred)
+  int64_t generation = 0;                         // complete generations (0: start afresh)
+  nlohmann::json optimizer_state;                 // null when generation == 0
+  LearnLoopState loop;
+  std::vector<GenerationReport> log;
+};
+
+struct LearnHooks {
+  // After every generation, for the user (progress lines).
+  std::function<void(const GenerationReport&)> progress;
+  // Once the run is resolved, before its first (or, resuming, its next) generation: the
+  // result so far holds the names, the resolved configuration and the loaded robot.
+  std::function<void(const LearnResult&)> start;
+  // After every generation, for the run store.
+  std::function<void(const GenerationRecord&)> record;
+  // Checked after every generation; true stops the run with "Interrupted".
+  std::function<bool()> interrupted;
+  // Continue from this checkpoint instead of starting afresh: the same genomes, fitness and
+  // best as the run never interrupted, bit for bit (wall time aside; --time-limit counts the
+  // accumulated wall time, so where it fires is not reproducible).
+  const LearnCheckpoint* resume = nullptr;
+};
+
+// The parts of a run resolved from its configuration: robot defaults applied, gait, fitness
+// and search space made. `robot` null: loaded from config.robot / config.model.
+struct LearnSetup {
+  std::shared_ptr<const Robot> robot;
+  std::string gait, optimizer, fitness;
+  Task task;
+  SearchSpace space;  // the gait's, with config.initial_genome as its initial values
+  int64_t budget = 0;
+  std::vector<std::string> inferred;
+  nlohmann::json optimizer_settings;  // as handed to MakeOptimizer
+};
+LearnSetup ResolveLearn(const LearnConfig& config, std::shared_ptr<const Robot> robot = nullptr);
+
+// The robot of a checkpoint, from the texts recorded when the run began.
+std::shared_ptr<const Robot> RobotFromTexts(const std::string& name, const std::string& model_text,
+                                            const std::string& toml_text);
+
 // Runs the learning loop: ask, evaluate on the worker pool, tell, until the budget, the time
 // limit or the optimizer's own criteria stop it. `progress` is called after every generation.
 LearnResult Learn(const LearnConfig& config,
                   const std::function<void(const GenerationReport&)>& progress = {});
+LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks);
 
 // Writes best.json, gait_cycle.csv and generations.csv into `dir` (created when missing),
 // each through a temporary file renamed into place, so nothing half-written is left.

@@ -70,6 +70,11 @@ class Robot {
   // For tests: an inline MJCF string and robot.toml text.
   static std::shared_ptr<const Robot> FromStrings(const std::string& mjcf,
                                                   const std::string& robot_toml);
+  // FromModel() over MJCF text already read (the run store reloads a --model run from the text
+  // it recorded); `name` stands for the file in messages.
+  static std::shared_ptr<const Robot> FromModelString(const std::string& mjcf,
+                                                      const std::string& name,
+                                                      std::vector<std::string>* inferred = nullptr);
   // The names of the built-in robots.
   static std::vector<std::string> BuiltIn();
 

@@ -245,7 +245,37 @@ nlohmann::json LearnConfig::ToJson() const {
            {{"duration", episode.duration},
             {"control_dt", episode.control_dt},
             {"settle", episode.settle},
-            {"stop_on_fall", episode.stop_on_fall}}}};
+            {"stop_on_fall", episode.stop_on_fall}}},
+          {"episode_duration_set", episode_duration_set},
+          {"initial_genome", initial_genome},
+          {"initial_names", initial_names},
+          {"init_from", init_from}};
+}
+
+LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
+  LearnConfig c;
+  c.robot = j.at("robot").get<std::string>();
+  c.model = j.at("model").get<std::string>();
+  c.gait = j.at("gait").get<std::string>();
+  c.optimizer = j.at("optimizer").get<std::string>();
+  c.fitness = j.at("fitness").get<std::string>();
+  c.budget = j.at("budget").get<int64_t>();
+  c.time_limit = j.at("time_limit").get<double>();
+  c.workers = j.at("workers").get<int>();
+  c.seed = j.at("seed").get<uint64_t>();
+  c.optimizer_settings = j.at("optimizer_settings");
+  c.gait_settings = j.at("gait_settings");
+  c.fitness_settings = j.at("fitness_settings");
+  const nlohmann::json& e = j.at("episode");
+  c.episode.duration = e.at("duration").get<double>();
+  c.episode.control_dt = e.at("control_dt").get<double>();
+  c.episode.settle = e.at("settle").get<double>();
+  c.episode.stop_on_fall = e.at("stop_on_fall").get<bool>();
+  c.episode_duration_set = j.value("episode_duration_set", false);
+  c.initial_genome = j.value("initial_genome", Genome{});
+  c.initial_names = j.value("initial_names", std::vector<std::string>{});
+  c.init_from = j.value("init_from", int64_t{0});
+  return c;
 }
 
 nlohmann::json LearnResult::Summary() const {
@@ -264,48 +294,144 @@ nlohmann::json LearnResult::Summary() const {
           {"fitness", fitness}};
 }
 
-LearnResult Learn(const LearnConfig& config,
-                  const std::function<void(const GenerationReport&)>& progress) {
-  const Clock::time_point start = Clock::now();
-  std::vector<std::string> inferred;
-  std::shared_ptr<const Robot> robot =
-      config.model.empty() ? Robot::Load(config.robot) : Robot::FromModel(config.model, &inferred);
-  const RobotDefaults& d = robot->defaults();
-  LearnResult result;
-  result.robot = robot->name();
-  result.gait = !config.gait.empty() ? config.gait : !d.gait.empty() ? d.gait : "oscillator";
-  result.optimizer = !config.optimizer.empty() ? config.optimizer
-                     : !d.optimizer.empty()    ? d.optimizer
-                                               : "cmaes";
-  result.fitness = !config.fitness.empty() ? config.fitness
-                   : !d.fitness.empty()    ? d.fitness
-                                           : "distance-stability";
-  const int64_t budget = config.budget > 0 ? config.budget : LearnConfig::kDefaultBudget;
+namespace {
 
-  Task task;
-  task.robot = robot;
-  task.gait = MakeGait(result.gait, config.gait_settings);
-  result.robot_model = robot;
-  result.gait_model = task.gait;
-  task.fitness = MakeFitness(result.fitness, config.fitness_settings);
-  task.episode = config.episode;
-  if (!config.episode_duration_set && d.episode_s > 0) task.episode.duration = d.episode_s;
-  const SearchSpace space = task.gait->Space(*robot);
-  for (const Parameter& p : space.parameters()) result.parameter_names.push_back(p.name);
-  // Optimizers search the unit box, so that sigma0 and mutation widths mean the same on every
-  // gait (issue #3: "parameters normalized to [0, 1] by their bounds").
-  const SearchSpace unit = space.Normalized();
-  nlohmann::json optimizer_settings = config.optimizer_settings;
+nlohmann::json EvaluationToJson(const Evaluation& e) {
+  return {{"fitness", e.fitness},
+          {"flags", e.flags.ToJson()},
+          {"metrics", e.metrics.ToJson()},
+          {"episodes", e.episodes}};
+}
+
+Evaluation EvaluationFromJson(const nlohmann::json& j) {
+  Evaluation e;
+  e.fitness = j.at("fitness").get<double>();
+  e.flags = EvaluationFlags::FromJson(j.at("flags"));
+  e.metrics = Metrics::FromJson(j.at("metrics"));
+  e.episodes = j.at("episodes").get<int>();
+  return e;
+}
+
+}  // namespace
+
+nlohmann::json LearnLoopState::ToJson() const {
+  return {{"have_best", have_best},
+          {"best_genome", best_genome},
+          {"best", EvaluationToJson(best)},
+          {"evaluations", evaluations},
+          {"episodes", episodes},
+          {"unstable", unstable},
+          {"wall_s", wall_s}};
+}
+
+LearnLoopState LearnLoopState::FromJson(const nlohmann::json& j) {
+  LearnLoopState s;
+  s.have_best = j.at("have_best").get<bool>();
+  s.best_genome = j.at("best_genome").get<Genome>();
+  s.best = EvaluationFromJson(j.at("best"));
+  s.evaluations = j.at("evaluations").get<int64_t>();
+  s.episodes = j.at("episodes").get<int64_t>();
+  s.unstable = j.at("unstable").get<int64_t>();
+  s.wall_s = j.at("wall_s").get<double>();
+  return s;
+}
+
+std::shared_ptr<const Robot> RobotFromTexts(const std::string& name, const std::string& model_text,
+                                            const std::string& toml_text) {
+  if (toml_text.empty()) return Robot::FromModelString(model_text, name);
+  return Robot::FromStrings(model_text, toml_text);
+}
+
+LearnSetup ResolveLearn(const LearnConfig& config, std::shared_ptr<const Robot> robot) {
+  LearnSetup s;
+  if (!robot) {
+    robot = config.model.empty() ? Robot::Load(config.robot)
+                                 : Robot::FromModel(config.model, &s.inferred);
+  }
+  s.robot = robot;
+  const RobotDefaults& d = robot->defaults();
+  s.gait = !config.gait.empty() ? config.gait : !d.gait.empty() ? d.gait : "oscillator";
+  s.optimizer = !config.optimizer.empty() ? config.optimizer
+                : !d.optimizer.empty()    ? d.optimizer
+                                          : "cmaes";
+  s.fitness = !config.fitness.empty() ? config.fitness
+              : !d.fitness.empty()    ? d.fitness
+                                      : "distance-stability";
+  s.budget = config.budget > 0 ? config.budget : LearnConfig::kDefaultBudget;
+  s.task.robot = robot;
+  s.task.gait = MakeGait(s.gait, config.gait_settings);
+  s.task.fitness = MakeFitness(s.fitness, config.fitness_settings);
+  s.task.episode = config.episode;
+  if (!config.episode_duration_set && d.episode_s > 0) s.task.episode.duration = d.episode_s;
+  s.space = s.task.gait->Space(*robot);
+  s.optimizer_settings = config.optimizer_settings;
+  if (!config.initial_genome.empty()) {
+    // --init-from: the recorded best becomes every parameter's initial value, which is where
+    // CMA-ES puts its mean and the GA family its first individual (seed 002 4.2 refines a
+    // marginally stable individual this way).
+    std::vector<std::string> names;
+    for (const Parameter& p : s.space.parameters()) names.push_back(p.name);
+    if (names != config.initial_names) {
+      throw std::invalid_argument(fmt::format(
+          "--init-from: run {}'s genome has parameters ({}), this run's gait '{}' on '{}' has "
+          "({})",
+          config.init_from, fmt::join(config.initial_names, ", "), s.gait, robot->name(),
+          fmt::join(names, ", ")));
+    }
+    if (s.optimizer == "micro-ga" || s.optimizer == "musga" || s.optimizer == "micro-ais") {
+      throw std::invalid_argument(
+          fmt::format("--init-from: optimizer '{}' starts from random bit strings and has no "
+                      "initial genome; use cmaes, ga or directed-ga",
+                      s.optimizer));
+    }
+    const Genome start = s.space.Project(config.initial_genome);
+    std::vector<Parameter> params = s.space.parameters();
+    for (size_t i = 0; i < params.size(); ++i) params[i].init = start[i];
+    s.space = SearchSpace(std::move(params));
+    // The GA starts from random individuals unless told to start around the initial genome.
+    if (s.optimizer == "ga" && !s.optimizer_settings.contains("init")) {
+      s.optimizer_settings["init"] = "around-initial";
+    }
+  }
   // Gaits want a small first step: seed 002 found large sigma0 led to chaotic runs and
   // crawlers, and its best runs used 0.10. Measured here: on darwin 0.1 reaches fitness 2 in a
   // median of 708 evaluations where 0.15 mostly does not within 1,000; on the quadruped 0.3
   // stalls near 0.18 m/s where 0.1 walks 0.32-0.39 m/s.
-  if (result.optimizer == "cmaes" && !optimizer_settings.contains("sigma0")) {
-    optimizer_settings["sigma0"] = kLearnSigma0;
+  if (s.optimizer == "cmaes" && !s.optimizer_settings.contains("sigma0")) {
+    s.optimizer_settings["sigma0"] = kLearnSigma0;
   }
+  return s;
+}
+
+LearnResult Learn(const LearnConfig& config,
+                  const std::function<void(const GenerationReport&)>& progress) {
+  LearnHooks hooks;
+  hooks.progress = progress;
+  return Learn(config, hooks);
+}
+
+LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
+  const Clock::time_point start = Clock::now();
+  const LearnCheckpoint* resume = hooks.resume;
+  LearnSetup setup = ResolveLearn(
+      config,
+      resume ? RobotFromTexts(resume->robot_name, resume->model_text, resume->toml_text) : nullptr);
+  LearnResult result;
+  result.robot = setup.robot->name();
+  result.gait = setup.gait;
+  result.optimizer = setup.optimizer;
+  result.fitness = setup.fitness;
+  result.robot_model = setup.robot;
+  result.gait_model = setup.task.gait;
+  const int64_t budget = setup.budget;
+  const SearchSpace& space = setup.space;
+  for (const Parameter& p : space.parameters()) result.parameter_names.push_back(p.name);
+  // Optimizers search the unit box, so that sigma0 and mutation widths mean the same on every
+  // gait (issue #3: "parameters normalized to [0, 1] by their bounds").
+  const SearchSpace unit = space.Normalized();
   std::unique_ptr<Optimizer> optimizer =
-      MakeOptimizer(result.optimizer, unit, config.seed, optimizer_settings);
-  Evaluator evaluator(task, config.workers, config.seed);
+      MakeOptimizer(result.optimizer, unit, config.seed, setup.optimizer_settings);
+  Evaluator evaluator(setup.task, config.workers, config.seed);
 
   result.config = config.ToJson();
   result.config["resolved"] = {{"robot", result.robot},
@@ -313,16 +439,37 @@ LearnResult Learn(const LearnConfig& config,
                                {"optimizer", result.optimizer},
                                {"fitness", result.fitness},
                                {"budget", budget},
-                               {"episode_s", task.episode.duration},
+                               {"episode_s", setup.task.episode.duration},
                                {"workers", evaluator.workers()},
                                {"optimizer_settings", optimizer->settings()},
-                               {"fitness_settings", task.fitness->settings()},
+                               {"fitness_settings", setup.task.fitness->settings()},
                                {"space", space.ToJson()},
-                               {"inferred", inferred},
+                               {"inferred", setup.inferred},
                                {"version", kVersion}};
 
-  bool have_best = false;
-  while (true) {
+  LearnLoopState loop;
+  if (resume && resume->generation > 0) {
+    optimizer->Restore(resume->optimizer_state);
+    loop = resume->loop;
+    result.log = resume->log;
+  }
+  auto elapsed = [&] {
+    return loop.wall_s + std::chrono::duration<double>(Clock::now() - start).count();
+  };
+  const double wall_before = loop.wall_s;
+  auto stop_reasons = [&](double wall_s) {
+    std::vector<std::string> stop = optimizer->Stop();
+    if (loop.evaluations >= budget) stop.push_back("Budget");
+    if (config.time_limit > 0 && wall_s >= config.time_limit) stop.push_back("TimeLimit");
+    return stop;
+  };
+  if (hooks.start) hooks.start(result);
+
+  // A run resumed after its last generation was recorded but before it was marked finished
+  // stops here instead of running one generation more than the run never interrupted.
+  std::vector<std::string> stop;
+  if (resume && resume->generation > 0) stop = stop_reasons(loop.wall_s);
+  while (stop.empty()) {
     const std::vector<Genome> asked = optimizer->Ask();
     std::vector<Genome> genomes;
     genomes.reserve(asked.size());
@@ -332,40 +479,49 @@ LearnResult Learn(const LearnConfig& config,
     fitness.reserve(evals.size());
     for (size_t i = 0; i < evals.size(); ++i) {
       fitness.push_back(evals[i].fitness);
-      if (evals[i].flags.unstable) ++result.unstable;
-      if (!have_best || evals[i].fitness > result.best.fitness) {
-        have_best = true;
-        result.best = evals[i];
-        result.best_genome = genomes[i];
+      loop.episodes += evals[i].episodes;
+      if (evals[i].flags.unstable) ++loop.unstable;
+      if (!loop.have_best || evals[i].fitness > loop.best.fitness) {
+        loop.have_best = true;
+        loop.best = evals[i];
+        loop.best_genome = genomes[i];
       }
     }
     optimizer->Tell(asked, fitness);
-    result.evaluations = optimizer->evaluations();
+    loop.evaluations = optimizer->evaluations();
+    loop.wall_s = elapsed();
 
     GenerationReport report;
     report.generation = optimizer->generation();
-    report.evaluations = result.evaluations;
-    report.best_fitness = result.best.fitness;
-    report.best_speed = result.best.metrics.mean_speed;
+    report.evaluations = loop.evaluations;
+    report.best_fitness = loop.best.fitness;
+    report.best_speed = loop.best.metrics.mean_speed;
     report.generation_best = *std::max_element(fitness.begin(), fitness.end());
     report.generation_mean = Mean(fitness);
     report.generation_sd = Sd(fitness);
-    report.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-    report.evaluations_per_s = report.wall_s > 0 ? result.evaluations / report.wall_s : 0;
+    report.wall_s = loop.wall_s;
+    // The rate of this process alone: a resumed run's earlier wall time is not its speed.
+    const double own_s = loop.wall_s - wall_before;
+    const int64_t own_evals = loop.evaluations - (resume ? resume->loop.evaluations : 0);
+    report.evaluations_per_s = own_s > 0 ? own_evals / own_s : 0;
     report.stats = optimizer->stats();
     result.log.push_back(report);
-    if (progress) progress(report);
+    if (hooks.progress) hooks.progress(report);
 
-    std::vector<std::string> stop = optimizer->Stop();
-    if (result.evaluations >= budget) stop.push_back("Budget");
-    if (config.time_limit > 0 && report.wall_s >= config.time_limit) stop.push_back("TimeLimit");
-    if (!stop.empty()) {
-      result.stop_reasons = stop;
-      break;
+    stop = stop_reasons(report.wall_s);
+    if (hooks.record) {
+      const nlohmann::json state = optimizer->State();
+      hooks.record(GenerationRecord{report, asked, genomes, evals, state, loop, stop});
     }
+    if (stop.empty() && hooks.interrupted && hooks.interrupted()) stop.push_back("Interrupted");
   }
-  result.episodes = evaluator.episodes_run();
-  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  result.stop_reasons = stop;
+  result.best = loop.best;
+  result.best_genome = loop.best_genome;
+  result.evaluations = loop.evaluations;
+  result.episodes = loop.episodes;
+  result.unstable = loop.unstable;
+  result.wall_s = elapsed();
   return result;
 }
 

@@ -52,6 +52,17 @@ nlohmann::json EvaluationFlags::ToJson() const {
           {"sliding", sliding}, {"straining", straining}, {"unstable", unstable}};
 }
 
+EvaluationFlags EvaluationFlags::FromJson(const nlohmann::json& j) {
+  EvaluationFlags f;
+  f.fell = j.at("fell").get<bool>();
+  f.crawling = j.at("crawling").get<bool>();
+  f.shuffling = j.at("shuffling").get<bool>();
+  f.sliding = j.at("sliding").get<bool>();
+  f.straining = j.at("straining").get<bool>();
+  f.unstable = j.at("unstable").get<bool>();
+  return f;
+}
+
 Fitness::Fitness(std::string name, int episodes, Realism realism, Randomization randomization)
     : name_(std::move(name)),
       episodes_(episodes),

@@ -159,6 +159,45 @@ nlohmann::json Metrics::ToJson() const {
   return j;
 }
 
+Metrics Metrics::FromJson(const nlohmann::json& j) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto real = [&](const char* key) { return FromFiniteOrNull(j.at(key), nan); };
+  Metrics m;
+  m.duration = real("duration");
+  m.torso_forward = real("torso_forward");
+  m.foot_forward = real("foot_forward");
+  m.mean_speed = real("mean_speed");
+  m.lateral_drift = real("lateral_drift");
+  m.heading_change = real("heading_change");
+  m.roll_mean = real("roll_mean");
+  m.roll_var = real("roll_var");
+  m.pitch_mean = real("pitch_mean");
+  m.pitch_var = real("pitch_var");
+  m.yaw_var = real("yaw_var");
+  m.max_tilt = real("max_tilt");
+  m.theta = real("theta");
+  m.mean_torso_height = real("mean_torso_height");
+  m.low_torso_share = real("low_torso_share");
+  m.time_to_fall = real("time_to_fall");
+  m.energy = real("energy");
+  m.cost_of_transport = real("cost_of_transport");
+  m.peak_torque = real("peak_torque");
+  m.torque_limit_share = real("torque_limit_share");
+  m.mean_torque_limit_share = real("mean_torque_limit_share");
+  m.foot_clearance = real("foot_clearance");
+  m.foot_slip_speed = real("foot_slip_speed");
+  m.non_foot_contact = real("non_foot_contact");
+  m.fell = j.at("fell").get<bool>();
+  m.servo_reversals = j.at("servo_reversals").get<int64_t>();
+  m.unstable = j.at("unstable").get<bool>();
+  m.unstable_reason = j.at("unstable_reason").get<std::string>();
+  m.steps = j.at("steps").get<int64_t>();
+  for (const nlohmann::json& s : j.at("foot_contact_share")) {
+    m.foot_contact_share.push_back(FromFiniteOrNull(s, nan));
+  }
+  return m;
+}
+
 struct Episode::Impl {
   const mjModel* base = nullptr;
   std::unique_ptr<mjModel, ModelDel> randomized;  // made on the first randomized episode

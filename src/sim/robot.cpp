@@ -894,6 +894,13 @@ std::shared_ptr<const Robot> Robot::FromStrings(const std::string& mjcf,
   return RobotLoader("robot.toml", std::move(m), mjcf).FromToml(robot_toml);
 }
 
+std::shared_ptr<const Robot> Robot::FromModelString(const std::string& mjcf,
+                                                    const std::string& name,
+                                                    std::vector<std::string>* inferred) {
+  ModelPtr m = LoadFromText(mjcf, name + ".xml", name);
+  return RobotLoader(name, std::move(m), mjcf).Infer(name, inferred);
+}
+
 std::vector<std::string> Robot::BuiltIn() {
   std::vector<std::string> names;
   const auto dir = DataDir() / "robots";
