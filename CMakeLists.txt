@@ -75,6 +75,12 @@ target_link_libraries(evogait_bench PUBLIC evogait PRIVATE Eigen3::Eigen fmt::fm
 add_executable(evogait_cli
   src/cli/main.cpp
   src/cli/learn_cmd.cpp
+  src/cli/resume_cmd.cpp
+  src/cli/runs_cmd.cpp
+  src/cli/show_cmd.cpp
+  src/cli/export_cmd.cpp
+  src/cli/replay_cmd.cpp
+  src/cli/recorded_run.cpp
   src/cli/bench_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)

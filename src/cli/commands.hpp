@@ -8,6 +8,11 @@
 namespace evogait::cli {
 
 void AddLearn(CLI::App& app, int& status);
+void AddResume(CLI::App& app, int& status);
+void AddRuns(CLI::App& app, int& status);
+void AddShow(CLI::App& app, int& status);
+void AddExport(CLI::App& app, int& status);
+void AddReplay(CLI::App& app, int& status);
 void AddBenchOptimizers(CLI::App& bench, int& status);
 void AddBenchThroughput(CLI::App& bench, int& status);
 

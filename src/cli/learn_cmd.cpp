@@ -19,6 +19,8 @@
 #include "evogait/learn.hpp"
 #include "evogait/registry.hpp"
 #include "evogait/robot.hpp"
+#include "evogait/store.hpp"
+#include "recorded_run.hpp"
 
 namespace evogait::cli {
 
@@ -28,13 +30,18 @@ void AddLearn(CLI::App& app, int& status) {
     std::vector<std::string> sets;
     std::string config_file;
     std::string out = "evogait-out";
+    std::string db = kDefaultDbFile;
+    std::string name, init_from;
+    bool no_db = false;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "learn",
       "Evolve a gait for a robot in MuJoCo. With no options the quadruped learns to walk with "
-      "its default gait, optimizer and fitness in about a minute.");
+      "its default gait, optimizer and fitness in about a minute. Every generation is recorded "
+      "in the run database (--db, default evogait.db): a killed run continues with evogait "
+      "resume RUN, bit-identical.");
   cmd->add_option("--robot", o->config.robot,
                   "Built-in robot (" +
                       fmt::format("{}", fmt::join(evogait::Robot::BuiltIn(), ", ")) +
@@ -65,7 +72,15 @@ void AddLearn(CLI::App& app, int& status) {
                   "A TOML file of settings ([learn], [optimizer], "
                   "[gait], [fitness], [episode])");
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
-  cmd->add_flag("--json", o->json, "Print one JSON object at the end; progress goes to stderr");
+  AddDbOption(*cmd, o->db);
+  cmd->add_flag("--no-db", o->no_db, "Do not record the run");
+  cmd->add_option("--name", o->name,
+                  "The run's name in the database (default robot-gait-optimizer)");
+  cmd->add_option("--init-from", o->init_from,
+                  "A recorded run (in --db) whose best individual this run starts from: CMA-ES's "
+                  "mean, the GA's first individual; its robot and gait unless given");
+  cmd->add_flag("--json", o->json,
+                "Print one JSON object at the end (with \"run_id\"); progress goes to stderr");
   cmd->callback([o, cmd, &status] {
     // The file first, then the options actually given on the command line over it.
     evogait::LearnConfig config;
@@ -88,42 +103,29 @@ void AddLearn(CLI::App& app, int& status) {
     if (config.workers < 0) {
       throw std::invalid_argument(fmt::format("--workers must be >= 0, got {}", config.workers));
     }
-    // Refuse an unusable output folder before spending a minute learning.
-    const std::filesystem::path out(o->out);
-    const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : ".";
-    if (std::filesystem::exists(out) ? !std::filesystem::is_directory(out)
-                                     : !std::filesystem::is_directory(parent)) {
-      throw std::invalid_argument(
-          fmt::format("--out: '{}' is not a folder and cannot be created", o->out));
-    }
-    const bool tty = isatty(fileno(stderr));
-    const int64_t budget = config.budget > 0 ? config.budget : evogait::LearnConfig::kDefaultBudget;
-    auto progress = [&](const evogait::GenerationReport& r) {
-      const double eta = r.evaluations_per_s > 0
-                             ? std::max<double>(0, budget - r.evaluations) / r.evaluations_per_s
-                             : 0;
-      const std::string line = fmt::format(
-          "gen {:4d}  evals {:6d}  best {:8.4f}  speed {:6.3f} m/s  {:6.1f} evals/s  eta {:5.0f} s",
-          r.generation, r.evaluations, r.best_fitness, r.best_speed, r.evaluations_per_s, eta);
-      if (tty) {
-        std::cerr << "\r" << line << std::flush;
-      } else {
-        std::cerr << line << "\n";
+    CheckOutFolder(o->out);
+    // Open (or create) the database before learning: a bad file is refused at once.
+    std::unique_ptr<RunStore> store;
+    if (!o->no_db) store = std::make_unique<RunStore>(o->db, RunStore::Mode::kCreate);
+    if (!o->init_from.empty()) {
+      const int64_t id = RunStore::ParseRunId(o->init_from);
+      const RunStore source(o->db, RunStore::Mode::kExisting);
+      const StoredRun from = source.Load(id);
+      const StoredIndividual best = source.IndividualByRank(id, 1);
+      // The run's robot and gait unless this run names its own.
+      if (!given("--robot") && !given("--model") && o->config_file.empty()) {
+        config.robot = from.config.at("robot").get<std::string>();
+        config.model = from.config.at("model").get<std::string>();
       }
-    };
-    const evogait::LearnResult result = evogait::Learn(config, progress);
-    if (tty) std::cerr << "\n";
-    evogait::WriteLearnOutputs(result, config, o->out);
-    const nlohmann::json summary = result.Summary();
-    std::cerr << fmt::format(
-        "best fitness {:.4f}, {:.3f} m/s, fell: {}, non-foot contact {:.1f} %; "
-        "{} evaluations in {:.1f} s ({}); wrote {}/best.json, "
-        "gait_cycle.csv, generations.csv\n",
-        result.best.fitness, result.best.metrics.mean_speed,
-        result.best.metrics.fell ? "yes" : "no", 100 * result.best.metrics.non_foot_contact,
-        result.evaluations, result.wall_s, summary["stop_reason"].get<std::string>(), o->out);
-    if (o->json) std::cout << summary.dump(2) << "\n";
-    status = 0;
+      if (!given("--gait") && config.gait.empty()) config.gait = from.gait;
+      config.initial_genome = best.genome;
+      config.initial_names = from.parameter_names;
+      config.init_from = id;
+      std::cerr << fmt::format("starting from run {}'s best (individual {}, fitness {:.4f})\n", id,
+                               best.id, best.fitness);
+    }
+    const RecordedRun run = RunRecorded(config, store.get(), o->name, 0, nullptr);
+    status = ReportRun(run, config, o->out, o->json);
   });
 }
 

@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
   int status = 0;
 
   evogait::cli::AddLearn(app, status);
+  evogait::cli::AddResume(app, status);
+  evogait::cli::AddRuns(app, status);
+  evogait::cli::AddShow(app, status);
+  evogait::cli::AddExport(app, status);
+  evogait::cli::AddReplay(app, status);
   CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);

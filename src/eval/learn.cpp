@@ -453,10 +453,11 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
     loop = resume->loop;
     result.log = resume->log;
   }
-  auto elapsed = [&] {
-    return loop.wall_s + std::chrono::duration<double>(Clock::now() - start).count();
-  };
+  // Wall time accumulates over the processes that worked on the run.
   const double wall_before = loop.wall_s;
+  auto elapsed = [&] {
+    return wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+  };
   auto stop_reasons = [&](double wall_s) {
     std::vector<std::string> stop = optimizer->Stop();
     if (loop.evaluations >= budget) stop.push_back("Budget");

@@ -1,0 +1,160 @@
+// `evogait export RUN --format csv|json`: a run's generations and individuals for pandas or a
+// spreadsheet.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "commands.hpp"
+#include "evogait/store.hpp"
+#include "recorded_run.hpp"
+
+namespace evogait::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void WriteAtomically(const fs::path& path, const std::string& content) {
+  const fs::path tmp = path.string() + ".tmp";
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  out << content;
+  out.close();
+  if (!out) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw std::invalid_argument(fmt::format("-o: cannot write '{}'", path.string()));
+  }
+  fs::rename(tmp, path);
+}
+
+std::string CsvField(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  if (!v.is_string()) return v.dump();
+  const std::string s = v.get<std::string>();
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+nlohmann::json GenerationJson(const GenerationReport& g) {
+  return {{"generation", g.generation},
+          {"evaluations", g.evaluations},
+          {"best_fitness", g.best_fitness},
+          {"best_speed_mps", g.best_speed},
+          {"generation_best", g.generation_best},
+          {"generation_mean", g.generation_mean},
+          {"generation_sd", g.generation_sd},
+          {"wall_s", g.wall_s},
+          {"evaluations_per_s", g.evaluations_per_s},
+          {"stats", g.stats}};
+}
+
+nlohmann::json IndividualJson(const StoredIndividual& s, const std::vector<std::string>& names) {
+  nlohmann::json genome = nlohmann::json::object();
+  for (size_t i = 0; i < s.genome.size() && i < names.size(); ++i) genome[names[i]] = s.genome[i];
+  return {{"id", s.id},           {"generation", s.generation}, {"index", s.index},
+          {"fitness", s.fitness}, {"episodes", s.episodes},     {"flags", s.flags.ToJson()},
+          {"genome", genome},     {"normalized", s.normalized}, {"metrics", s.metrics}};
+}
+
+// One row per object, its nested objects flattened into dotted columns (metrics.mean_speed,
+// genome.hip_amp, flags.fell, stats.sigma).
+std::string Csv(const std::vector<nlohmann::json>& rows) {
+  std::vector<std::string> columns;
+  std::set<std::string> seen;
+  std::vector<nlohmann::json> flat;
+  for (const nlohmann::json& r : rows) {
+    nlohmann::json f = nlohmann::json::object();
+    for (const auto& [k, v] : r.items()) {
+      if (v.is_object()) {
+        for (const auto& [k2, v2] : v.items()) f[k + "." + k2] = v2;
+      } else if (v.is_array()) {
+        for (size_t i = 0; i < v.size(); ++i) f[fmt::format("{}.{}", k, i)] = v[i];
+      } else {
+        f[k] = v;
+      }
+    }
+    for (const auto& [k, v] : f.items()) {
+      if (seen.insert(k).second) columns.push_back(k);
+    }
+    flat.push_back(std::move(f));
+  }
+  std::string out = fmt::format("{}\n", fmt::join(columns, ","));
+  for (const nlohmann::json& f : flat) {
+    for (size_t c = 0; c < columns.size(); ++c) {
+      if (c > 0) out += ",";
+      if (f.contains(columns[c])) out += CsvField(f[columns[c]]);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+void AddExport(CLI::App& app, int& status) {
+  struct Options {
+    std::string run, db = kDefaultDbFile, format, output;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "export",
+      "Export a recorded run's generations and individuals (genome, fitness, flags, every "
+      "episode metric): --format csv writes generations.csv and individuals.csv into a folder, "
+      "--format json one object {run, generations, individuals} to a file or stdout.");
+  cmd->add_option("RUN", o->run, "Run id (see evogait runs)")->required();
+  AddDbOption(*cmd, o->db);
+  cmd->add_option("--format", o->format, "csv or json")->required();
+  cmd->add_option("-o,--output", o->output,
+                  "csv: the folder (default run-RUN); json: the file (default: stdout)");
+  cmd->callback([o, &status] {
+    if (o->format != "csv" && o->format != "json") {
+      throw std::invalid_argument(fmt::format("--format must be csv or json, got '{}'", o->format));
+    }
+    const int64_t id = RunStore::ParseRunId(o->run);
+    const RunStore store(o->db, RunStore::Mode::kExisting);
+    const StoredRun run = store.Load(id);
+    std::vector<nlohmann::json> generations, individuals;
+    for (const GenerationReport& g : store.Generations(id))
+      generations.push_back(GenerationJson(g));
+    for (const StoredIndividual& s : store.Individuals(id)) {
+      individuals.push_back(IndividualJson(s, run.parameter_names));
+    }
+    if (o->format == "json") {
+      nlohmann::json run_json = RunJson(run);
+      run_json["config"] = run.config;
+      run_json["summary"] = run.summary;
+      const nlohmann::json j = {
+          {"run", run_json}, {"generations", generations}, {"individuals", individuals}};
+      if (o->output.empty()) {
+        std::cout << j.dump(2) << "\n";
+      } else {
+        WriteAtomically(o->output, j.dump(2) + "\n");
+        std::cerr << fmt::format("wrote {}\n", o->output);
+      }
+    } else {
+      const fs::path dir =
+          o->output.empty() ? fs::path(fmt::format("run-{}", id)) : fs::path(o->output);
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      if (ec || !fs::is_directory(dir)) {
+        throw std::invalid_argument(fmt::format("-o: cannot create the folder '{}'", dir.string()));
+      }
+      for (nlohmann::json& i : individuals) i.erase("normalized");
+      WriteAtomically(dir / "generations.csv", Csv(generations));
+      WriteAtomically(dir / "individuals.csv", Csv(individuals));
+      std::cerr << fmt::format("wrote {}/generations.csv, individuals.csv ({} individuals)\n",
+                               dir.string(), individuals.size());
+    }
+    status = 0;
+  });
+}
+
+}  // namespace evogait::cli

@@ -1,0 +1,152 @@
+#include "recorded_run.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+namespace evogait::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void OnSignal(int) { g_interrupted = true; }
+
+// Installs the handlers for the run's lifetime and puts the previous ones back.
+class SignalGuard {
+ public:
+  SignalGuard() {
+    g_interrupted = false;
+    old_int_ = std::signal(SIGINT, OnSignal);
+    old_term_ = std::signal(SIGTERM, OnSignal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+
+ private:
+  void (*old_int_)(int);
+  void (*old_term_)(int);
+};
+
+}  // namespace
+
+// "running" is what the database says of a run whose process may since have died.
+std::string StatusText(const StoredRun& r) {
+  return r.status == "running" ? "running or killed" : r.status;
+}
+
+nlohmann::json RunJson(const StoredRun& r) {
+  return {{"id", r.id},
+          {"name", r.name},
+          {"created", r.created},
+          {"updated", r.updated},
+          {"robot", r.robot},
+          {"gait", r.gait},
+          {"optimizer", r.optimizer},
+          {"fitness", r.fitness},
+          {"seed", r.seed},
+          {"generations", r.generations},
+          {"evaluations", r.evaluations},
+          {"episodes", r.episodes},
+          {"best_fitness", r.best_fitness},
+          {"best_speed_mps", r.best_speed},
+          {"wall_s", r.wall_s},
+          {"status", r.status},
+          {"stop_reason", r.stop_reason},
+          {"sweep_id", r.sweep_id ? nlohmann::json(*r.sweep_id) : nlohmann::json()},
+          {"version", r.version}};
+}
+
+void AddDbOption(CLI::App& cmd, std::string& db) {
+  cmd.add_option("--db", db, "The run database (SQLite)")->capture_default_str();
+}
+
+void CheckOutFolder(const std::string& dir) {
+  const std::filesystem::path out(dir);
+  const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : ".";
+  if (std::filesystem::exists(out) ? !std::filesystem::is_directory(out)
+                                   : !std::filesystem::is_directory(parent)) {
+    throw std::invalid_argument(
+        fmt::format("--out: '{}' is not a folder and cannot be created", dir));
+  }
+}
+
+RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& name,
+                        int64_t run_id, const LearnCheckpoint* resume) {
+  RecordedRun run;
+  run.run_id = run_id;
+  const bool tty = isatty(fileno(stderr));
+  const int64_t budget = config.budget > 0 ? config.budget : LearnConfig::kDefaultBudget;
+  LearnHooks hooks;
+  hooks.resume = resume;
+  hooks.progress = [&](const GenerationReport& r) {
+    const double eta = r.evaluations_per_s > 0
+                           ? std::max<double>(0, budget - r.evaluations) / r.evaluations_per_s
+                           : 0;
+    const std::string line = fmt::format(
+        "gen {:4d}  evals {:6d}  best {:8.4f}  speed {:6.3f} m/s  {:6.1f} evals/s  eta {:5.0f} s",
+        r.generation, r.evaluations, r.best_fitness, r.best_speed, r.evaluations_per_s, eta);
+    if (tty) {
+      std::cerr << "\r" << line << std::flush;
+    } else {
+      std::cerr << line << "\n";
+    }
+  };
+  if (store) {
+    hooks.start = [&](const LearnResult& r) {
+      if (run.run_id != 0) return;  // resuming: the run exists
+      RunStart s;
+      s.name = name.empty() ? fmt::format("{}-{}-{}", r.robot, r.gait, r.optimizer) : name;
+      s.config = r.config;
+      s.seed = config.seed;
+      s.robot = r.robot;
+      s.gait = r.gait;
+      s.optimizer = r.optimizer;
+      s.fitness = r.fitness;
+      s.parameter_names = r.parameter_names;
+      s.model_text = r.robot_model->model_text();
+      s.toml_text = r.robot_model->toml_text();
+      run.run_id = store->BeginRun(s);
+      std::cerr << fmt::format("run {} in {}\n", run.run_id, store->path());
+    };
+    hooks.record = [&](const GenerationRecord& g) { store->RecordGeneration(run.run_id, g); };
+  }
+  SignalGuard guard;
+  hooks.interrupted = [] { return g_interrupted.load(); };
+  run.result = Learn(config, hooks);
+  if (tty) std::cerr << "\n";
+  if (store) {
+    nlohmann::json summary = run.result.Summary();
+    summary["run_id"] = run.run_id;
+    store->FinishRun(run.run_id, summary, summary["stop_reason"].get<std::string>());
+  }
+  return run;
+}
+
+int ReportRun(const RecordedRun& run, const LearnConfig& config, const std::string& out,
+              bool json) {
+  const LearnResult& result = run.result;
+  WriteLearnOutputs(result, config, out);
+  nlohmann::json summary = result.Summary();
+  if (run.run_id != 0) summary["run_id"] = run.run_id;
+  std::cerr << fmt::format(
+      "best fitness {:.4f}, {:.3f} m/s, fell: {}, non-foot contact {:.1f} %; "
+      "{} evaluations in {:.1f} s ({}); wrote {}/best.json, "
+      "gait_cycle.csv, generations.csv\n",
+      result.best.fitness, result.best.metrics.mean_speed, result.best.metrics.fell ? "yes" : "no",
+      100 * result.best.metrics.non_foot_contact, result.evaluations, result.wall_s,
+      summary["stop_reason"].get<std::string>(), out);
+  const bool interrupted = summary["stop_reason"] == "Interrupted";
+  if (interrupted && run.run_id != 0) {
+    std::cerr << fmt::format("interrupted: continue with evogait resume {}\n", run.run_id);
+  }
+  if (json) std::cout << summary.dump(2) << "\n";
+  return interrupted ? 130 : 0;
+}
+
+}  // namespace evogait::cli

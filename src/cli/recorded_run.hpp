@@ -1,0 +1,42 @@
+// What `evogait learn` and `evogait resume` share: the learning loop with the run store as its
+// recorder, Ctrl-C handling, progress lines and the final report.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "evogait/learn.hpp"
+#include "evogait/store.hpp"
+
+namespace evogait::cli {
+
+// A run's row as `runs --json`, `show --json` and `export` print it.
+nlohmann::json RunJson(const StoredRun& run);
+// "running or killed" for a run the database says is running: its process may have died.
+std::string StatusText(const StoredRun& run);
+
+// --db FILE on a command (default evogait.db in the working folder).
+void AddDbOption(CLI::App& cmd, std::string& db);
+
+struct RecordedRun {
+  LearnResult result;
+  int64_t run_id = 0;  // 0: not recorded (--no-db)
+};
+
+// Runs the loop. With a store: a new run is begun (run_id == 0, resume == nullptr) or the run
+// `run_id` continues from `resume`; every generation is recorded and the run finished with its
+// summary. Ctrl-C (SIGINT) or SIGTERM ends the run after the current generation with stop
+// reason "Interrupted" (status "interrupted", resumable).
+RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& name,
+                        int64_t run_id, const LearnCheckpoint* resume);
+
+// The final lines on stderr, the outputs in `out`, and with `json` the summary (with
+// "run_id" when recorded) on stdout. Returns the exit status (130 when interrupted).
+int ReportRun(const RecordedRun& run, const LearnConfig& config, const std::string& out, bool json);
+
+// Refuses an unusable output folder before spending a minute learning.
+void CheckOutFolder(const std::string& out);
+
+}  // namespace evogait::cli

@@ -1,0 +1,80 @@
+// `evogait replay RUN`: re-simulates a stored individual from the robot texts recorded with the
+// run and checks that it scores exactly what was recorded (seed 002's reproduce_population).
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "evogait/evaluator.hpp"
+#include "evogait/learn.hpp"
+#include "evogait/store.hpp"
+#include "recorded_run.hpp"
+
+namespace evogait::cli {
+
+void AddReplay(CLI::App& app, int& status) {
+  struct Options {
+    std::string run, db = kDefaultDbFile;
+    int64_t rank = 1, individual = 0;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "replay",
+      "Re-simulate a recorded individual (default: the run's best) with the run's recorded "
+      "robot, gait, fitness and seed, print its metrics and check that its fitness matches the "
+      "recorded one exactly (exit status 1 when it does not).");
+  cmd->add_option("RUN", o->run, "Run id (see evogait runs)")->required();
+  AddDbOption(*cmd, o->db);
+  auto* rank = cmd->add_option("--rank", o->rank, "The K-th best individual of the run")
+                   ->capture_default_str();
+  cmd->add_option("--individual", o->individual, "An individual's id (evogait export lists them)")
+      ->excludes(rank);
+  cmd->add_flag("--json", o->json, "Print one JSON object");
+  cmd->callback([o, cmd, &status] {
+    const int64_t id = RunStore::ParseRunId(o->run);
+    const RunStore store(o->db, RunStore::Mode::kExisting);
+    const StoredRun run = store.Load(id);
+    const StoredIndividual ind = cmd->count("--individual") > 0
+                                     ? store.IndividualById(id, o->individual)
+                                     : store.IndividualByRank(id, o->rank);
+    const LearnConfig config = LearnConfig::FromJson(run.config);
+    const LearnSetup setup =
+        ResolveLearn(config, RobotFromTexts(run.robot, run.model_text, run.toml_text));
+    Evaluator evaluator(setup.task, 1, config.seed);
+    const Evaluation e = evaluator.EvaluateOne(ind.genome, ind.generation - 1, ind.index);
+    const bool match = e.fitness == ind.fitness;
+    const nlohmann::json j = {{"run_id", id},
+                              {"individual", ind.id},
+                              {"generation", ind.generation},
+                              {"index", ind.index},
+                              {"recorded_fitness", ind.fitness},
+                              {"fitness", e.fitness},
+                              {"match", match},
+                              {"flags", e.flags.ToJson()},
+                              {"metrics", e.metrics.ToJson()}};
+    if (o->json) {
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << fmt::format(
+          "run {} individual {} (generation {}, index {}): fitness {} (recorded {}){}\n", id,
+          ind.id, ind.generation, ind.index, e.fitness, ind.fitness, match ? ", matches" : "");
+      for (const auto& [k, v] : j["metrics"].items()) {
+        std::cout << fmt::format("  {:<24} {}\n", k, v.dump());
+      }
+    }
+    if (!match) {
+      std::cerr << fmt::format(
+          "evogait: replay: individual {} of run {} scores {} now but {} when recorded\n", ind.id,
+          id, e.fitness, ind.fitness);
+      status = 1;
+      return;
+    }
+    status = 0;
+  });
+}
+
+}  // namespace evogait::cli

@@ -1,0 +1,65 @@
+// `evogait resume RUN`: continues a killed or interrupted run from its last complete
+// generation, bit-identical to the run never interrupted.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "evogait/learn.hpp"
+#include "evogait/store.hpp"
+#include "recorded_run.hpp"
+
+namespace evogait::cli {
+
+void AddResume(CLI::App& app, int& status) {
+  struct Options {
+    std::string run, db = kDefaultDbFile, out = "evogait-out";
+    int workers = 0;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "resume",
+      "Continue a recorded run that was killed or interrupted from its last complete "
+      "generation. The result is bit-identical to the run never interrupted (same genomes, "
+      "fitness and best; wall time aside, so a --time-limit stop is not reproducible). The "
+      "robot comes from the model and robot.toml recorded when the run began.");
+  cmd->add_option("RUN", o->run, "Run id (see evogait runs)")->required();
+  AddDbOption(*cmd, o->db);
+  cmd->add_option("--workers", o->workers,
+                  "Worker threads (default: as the run was started; results do not depend on "
+                  "it)");
+  cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
+  cmd->add_flag("--json", o->json, "Print the same JSON object as evogait learn --json at the end");
+  cmd->callback([o, cmd, &status] {
+    const int64_t id = RunStore::ParseRunId(o->run);
+    RunStore store(o->db, RunStore::Mode::kExisting);
+    const StoredRun run = store.Load(id);
+    if (run.status == "finished") {
+      std::cerr << fmt::format("run {} already finished ({}); nothing to resume\n", id,
+                               run.stop_reason);
+      if (o->json) std::cout << run.summary.dump(2) << "\n";
+      status = 0;
+      return;
+    }
+    LearnConfig config = LearnConfig::FromJson(run.config);
+    if (cmd->count("--workers") > 0) {
+      if (o->workers < 0) {
+        throw std::invalid_argument(fmt::format("--workers must be >= 0, got {}", o->workers));
+      }
+      config.workers = o->workers;
+    }
+    CheckOutFolder(o->out);
+    const LearnCheckpoint checkpoint = store.Checkpoint(id);
+    store.MarkResumed(id);
+    std::cerr << fmt::format("resuming run {} after generation {} ({} evaluations)\n", id,
+                             checkpoint.generation, checkpoint.loop.evaluations);
+    const RecordedRun result = RunRecorded(config, &store, run.name, id, &checkpoint);
+    status = ReportRun(result, config, o->out, o->json);
+  });
+}
+
+}  // namespace evogait::cli
