@@ -115,10 +115,11 @@ if(EVOGAIT_BUILD_TESTS)
     tests/fitness/fitness_test.cpp
     tests/eval/evaluator_test.cpp
     tests/eval/learn_test.cpp
+    tests/store/store_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt
-                        mujoco::mujoco GTest::gtest_main)
+                        mujoco::mujoco SQLite::SQLite3 GTest::gtest_main)
   gtest_discover_tests(evogait_tests DISCOVERY_TIMEOUT 60)
 
   # End-to-end tests of the program: exit codes, --help, --json shapes.

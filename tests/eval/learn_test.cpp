@@ -115,5 +115,138 @@ TEST(LearnTest, UnknownNamesAreRefusedBeforeAnyWork) {
   EXPECT_EQ(ErrorOf([&] { Learn(c); }).rfind("unknown robot 'hexapod'", 0), 0u);
 }
 
+// Everything a run's generations produced, captured from LearnHooks::record.
+struct Captured {
+  std::vector<std::vector<Genome>> genomes;
+  std::vector<std::vector<double>> fitness;
+  std::vector<nlohmann::json> states;
+  std::vector<LearnLoopState> loops;
+};
+
+LearnHooks Capture(Captured& c) {
+  LearnHooks h;
+  h.record = [&c](const GenerationRecord& r) {
+    c.genomes.push_back(r.genomes);
+    std::vector<double> f;
+    for (const Evaluation& e : r.evaluations) f.push_back(e.fitness);
+    c.fitness.push_back(f);
+    c.states.push_back(r.optimizer_state);
+    c.loops.push_back(r.loop);
+  };
+  return h;
+}
+
+// Issue #4: resuming from the checkpoint of generation g gives, bit for bit, the genomes, the
+// fitness and the best of the run never interrupted.
+TEST(LearnResumeTest, ResumingFromAGenerationIsBitIdenticalToTheRunNeverInterrupted) {
+  for (const char* optimizer : {"cmaes", "ga", "directed-ga", "micro-ga"}) {
+    SCOPED_TRACE(optimizer);
+    LearnConfig config = Tiny(2);
+    config.optimizer = optimizer;
+    if (config.optimizer == "ga" || config.optimizer == "directed-ga") {
+      config.optimizer_settings["population"] = 8;
+    }
+    // Three generations whatever the population.
+    Captured probe;
+    LearnConfig one = config;
+    one.budget = 1;
+    Learn(one, Capture(probe));
+    ASSERT_EQ(probe.genomes.size(), 1u);
+    config.budget = 3 * static_cast<int64_t>(probe.genomes[0].size());
+
+    Captured whole;
+    const LearnResult straight = Learn(config, Capture(whole));
+    ASSERT_GE(whole.genomes.size(), 3u);
+    const size_t n = whole.genomes.size();
+
+    LearnCheckpoint cp;
+    cp.robot_name = straight.robot_model->name();
+    cp.model_text = straight.robot_model->model_text();
+    cp.toml_text = straight.robot_model->toml_text();
+    cp.generation = 1;
+    cp.optimizer_state = whole.states[0];
+    // Through JSON, as the store keeps it.
+    cp.loop = LearnLoopState::FromJson(nlohmann::json::parse(whole.loops[0].ToJson().dump()));
+    cp.log = {straight.log[0]};
+    Captured rest;
+    LearnHooks hooks = Capture(rest);
+    hooks.resume = &cp;
+    const LearnConfig again = LearnConfig::FromJson(nlohmann::json::parse(config.ToJson().dump()));
+    const LearnResult resumed = Learn(again, hooks);
+
+    ASSERT_EQ(rest.genomes.size(), n - 1);
+    for (size_t g = 0; g + 1 < n; ++g) {
+      EXPECT_EQ(rest.genomes[g], whole.genomes[g + 1]) << "generation " << g + 2;
+      EXPECT_EQ(rest.fitness[g], whole.fitness[g + 1]) << "generation " << g + 2;
+      EXPECT_EQ(rest.states[g], whole.states[g + 1]) << "generation " << g + 2;
+    }
+    EXPECT_EQ(resumed.best_genome, straight.best_genome);
+    EXPECT_EQ(resumed.best.fitness, straight.best.fitness);
+    EXPECT_EQ(resumed.best.metrics.ToJson(), straight.best.metrics.ToJson());
+    EXPECT_EQ(resumed.evaluations, straight.evaluations);
+    EXPECT_EQ(resumed.episodes, straight.episodes);
+    EXPECT_EQ(resumed.log.size(), straight.log.size());
+    EXPECT_EQ(resumed.stop_reasons, straight.stop_reasons);
+  }
+}
+
+TEST(LearnResumeTest, AResumedRunThatHadAlreadyStoppedRunsNoExtraGeneration) {
+  LearnConfig config = Tiny(1);
+  Captured whole;
+  const LearnResult straight = Learn(config, Capture(whole));
+  LearnCheckpoint cp;
+  cp.robot_name = straight.robot_model->name();
+  cp.model_text = straight.robot_model->model_text();
+  cp.toml_text = straight.robot_model->toml_text();
+  cp.generation = static_cast<int64_t>(whole.states.size());
+  cp.optimizer_state = whole.states.back();
+  cp.loop = whole.loops.back();
+  cp.log = straight.log;
+  Captured rest;
+  LearnHooks hooks = Capture(rest);
+  hooks.resume = &cp;
+  const LearnResult resumed = Learn(config, hooks);
+  EXPECT_TRUE(rest.genomes.empty());
+  EXPECT_EQ(resumed.stop_reasons, std::vector<std::string>{"Budget"});
+  EXPECT_EQ(resumed.best_genome, straight.best_genome);
+}
+
+TEST(LearnConfigTest, JsonRoundTripKeepsEverySetting) {
+  LearnConfig c = Tiny(3);
+  c.Set("optimizer.sigma0=0.2");
+  c.Set("fitness.friction=[0.8,1.2]");
+  c.time_limit = 7;
+  c.initial_genome = {0.5, 0.25};
+  c.initial_names = {"a", "b"};
+  c.init_from = 4;
+  nlohmann::json j = c.ToJson();
+  j["resolved"] = {{"ignored", true}};
+  EXPECT_EQ(LearnConfig::FromJson(j).ToJson(), c.ToJson());
+}
+
+TEST(LearnInitFromTest, TheGivenGenomeBecomesEveryParametersInitialValue) {
+  LearnConfig c = Tiny(1);
+  const LearnSetup plain = ResolveLearn(c);
+  Genome start = plain.space.Initial();
+  for (size_t i = 0; i < start.size(); ++i) {
+    start[i] = 0.75 * plain.space[i].lo + 0.25 * plain.space[i].hi;
+  }
+  for (const Parameter& p : plain.space.parameters()) c.initial_names.push_back(p.name);
+  c.initial_genome = start;
+  c.init_from = 3;
+  EXPECT_EQ(ResolveLearn(c).space.Initial(), start);
+  // The GA starts around it rather than from random individuals.
+  c.optimizer = "ga";
+  EXPECT_EQ(ResolveLearn(c).optimizer_settings["init"], "around-initial");
+  c.optimizer = "micro-ga";
+  EXPECT_EQ(ErrorOf([&] { ResolveLearn(c); }),
+            "--init-from: optimizer 'micro-ga' starts from random bit strings and has no initial "
+            "genome; use cmaes, ga or directed-ga");
+  c.optimizer = "cmaes";
+  c.initial_names[0] = "knee";
+  const std::string error = ErrorOf([&] { ResolveLearn(c); });
+  EXPECT_EQ(error.rfind("--init-from: run 3's genome has parameters (knee, ", 0), 0u) << error;
+}
+
 }  // namespace
 }  // namespace evogait

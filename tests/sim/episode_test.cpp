@@ -63,6 +63,8 @@ TEST(Episode, DeterministicAndReusable) {
   Episode episode(robot);
   Trot trot(*robot, 0.3, 0.5);
   const Metrics first = episode.Run(trot, settings);
+  // The run store keeps metrics as JSON and reads them back (issue #4).
+  EXPECT_EQ(Metrics::FromJson(first.ToJson()).ToJson(), first.ToJson());
   EXPECT_FALSE(first.fell);
   EXPECT_GT(first.torso_forward, 0.2);  // the trot walks forward
   EXPECT_GT(first.foot_clearance, 0.002);

@@ -1,0 +1,369 @@
+#include "evogait/store.hpp"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "../test_util.hpp"
+
+namespace evogait {
+namespace {
+
+using test::ErrorOf;
+namespace fs = std::filesystem;
+
+std::string FreshPath(const std::string& name) {
+  const std::string path = ::testing::TempDir() + "/store_test_" + name + ".db";
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(path + suffix);
+  return path;
+}
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs SQL on the file directly, as another program would.
+void Sql(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err);
+  EXPECT_EQ(rc, SQLITE_OK) << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(db);
+}
+
+int64_t Count(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
+  int64_t n = -1;
+  if (sqlite3_step(st) == SQLITE_ROW) n = sqlite3_column_int64(st, 0);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return n;
+}
+
+RunStart Start() {
+  RunStart s;
+  s.name = "test-run";
+  s.config = {{"seed", 9}};
+  s.seed = 9;
+  s.robot = "tiny";
+  s.gait = "oscillator";
+  s.optimizer = "cmaes";
+  s.fitness = "distance-stability";
+  s.parameter_names = {"a", "b"};
+  s.model_text = "<mujoco/>";
+  s.toml_text = "name = \"tiny\"\n";
+  return s;
+}
+
+// One synthetic generation of two individuals.
+struct FakeGeneration {
+  GenerationReport report;
+  std::vector<Genome> normalized{{0.25, 0.5}, {0.125, 0.0625}};
+  std::vector<Genome> genomes{{0.1 + 0.2, 1.0 / 3}, {-2.5e-17, 7.0}};
+  std::vector<Evaluation> evals{2};
+  nlohmann::json state = {{"mean", {0.1, 0.2}}, {"rng", "123 456"}};
+  LearnLoopState loop;
+  std::vector<std::string> stop;
+
+  explicit FakeGeneration(int64_t g) {
+    report.generation = g;
+    report.evaluations = 2 * g;
+    report.best_fitness = 0.7;
+    report.best_speed = 0.2;
+    report.generation_best = 0.7;
+    report.generation_mean = 0.5;
+    report.generation_sd = 0.1;
+    report.wall_s = 1.5;
+    report.stats = {{"sigma", 0.09}, {"generation", static_cast<double>(g)}};
+    evals[0].fitness = 0.3 + 0.4;  // not exactly 0.7: stored as is
+    evals[0].flags.crawling = true;
+    evals[0].metrics.mean_speed = 0.2;
+    evals[0].metrics.foot_contact_share = {0.5, 0.25};
+    evals[0].episodes = 1;
+    evals[1].fitness = Fitness::kUnstableFitness;
+    evals[1].flags.unstable = true;
+    evals[1].metrics.unstable_reason = "bad qacc";
+    evals[1].episodes = 1;
+    loop.have_best = true;
+    loop.best = evals[0];
+    loop.best_genome = genomes[0];
+    loop.evaluations = 2 * g;
+    loop.episodes = 2 * g;
+    loop.unstable = g;
+    loop.wall_s = 1.5;
+  }
+  GenerationRecord Record() const {
+    return GenerationRecord{report, normalized, genomes, evals, state, loop, stop};
+  }
+};
+
+TEST(StoreTest, ANewFileGetsEveryTableTheSchemaVersionAndWal) {
+  const std::string path = FreshPath("schema");
+  { RunStore store(path); }
+  for (const char* table :
+       {"meta", "runs", "generations", "individuals", "optimizer_stats", "checkpoints", "sweeps"}) {
+    EXPECT_EQ(
+        Count(path, std::string("SELECT count(*) FROM sqlite_master WHERE name = '") + table + "'"),
+        1)
+        << table;
+  }
+  EXPECT_EQ(Count(path, "SELECT value FROM meta WHERE key = 'schema_version'"),
+            kStoreSchemaVersion);
+  sqlite3* db = nullptr;
+  sqlite3_open(path.c_str(), &db);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, "PRAGMA journal_mode", -1, &st, nullptr);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "wal");
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  // Opening it again keeps what is there.
+  RunStore again(path);
+  EXPECT_TRUE(again.Runs().empty());
+}
+
+TEST(StoreTest, AGenerationRoundTripsBitForBit) {
+  const std::string path = FreshPath("roundtrip");
+  RunStore store(path);
+  const int64_t id = store.BeginRun(Start());
+  EXPECT_EQ(id, 1);
+  const FakeGeneration g1(1), g2(2);
+  store.RecordGeneration(id, g1.Record());
+  store.RecordGeneration(id, g2.Record());
+
+  const StoredRun run = store.Load(id);
+  EXPECT_EQ(run.status, "running");
+  EXPECT_EQ(run.name, "test-run");
+  EXPECT_EQ(run.model_text, "<mujoco/>");
+  EXPECT_EQ(run.toml_text, "name = \"tiny\"\n");
+  EXPECT_EQ(run.parameter_names, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(run.config, Start().config);
+  EXPECT_EQ(run.generations, 2);
+  EXPECT_EQ(run.evaluations, 4);
+  EXPECT_EQ(run.best_fitness, 0.3 + 0.4);
+
+  const std::vector<StoredIndividual> ind = store.Individuals(id);
+  ASSERT_EQ(ind.size(), 4u);
+  EXPECT_EQ(ind[0].genome, g1.genomes[0]);  // 0.1 + 0.2 and 1/3 exactly
+  EXPECT_EQ(ind[1].genome, g1.genomes[1]);
+  EXPECT_EQ(ind[0].normalized, g1.normalized[0]);
+  EXPECT_EQ(ind[0].fitness, 0.3 + 0.4);
+  EXPECT_TRUE(ind[0].flags.crawling);
+  EXPECT_TRUE(ind[1].flags.unstable);
+  EXPECT_EQ(ind[1].metrics["unstable_reason"], "bad qacc");
+  EXPECT_EQ(ind[0].metrics, g1.evals[0].metrics.ToJson());
+  EXPECT_EQ(ind[2].generation, 2);
+  EXPECT_EQ(ind[3].index, 1);
+
+  const std::vector<GenerationReport> gens = store.Generations(id);
+  ASSERT_EQ(gens.size(), 2u);
+  EXPECT_EQ(gens[1].generation, 2);
+  EXPECT_EQ(gens[1].stats, g2.report.stats);
+  EXPECT_EQ(gens[0].generation_sd, 0.1);
+
+  const LearnCheckpoint cp = store.Checkpoint(id);
+  EXPECT_EQ(cp.generation, 2);
+  EXPECT_EQ(cp.optimizer_state, g2.state);
+  EXPECT_EQ(cp.loop.ToJson(), g2.loop.ToJson());
+  EXPECT_EQ(cp.log.size(), 2u);
+  EXPECT_EQ(cp.model_text, "<mujoco/>");
+  EXPECT_EQ(store.Checkpoint(id, 1).log.size(), 1u);
+  EXPECT_EQ(store.Checkpoint(id, 1).loop.evaluations, 2);
+
+  EXPECT_EQ(store.IndividualByRank(id, 1).fitness, 0.3 + 0.4);
+  EXPECT_EQ(store.IndividualByRank(id, 1).id, 1);  // ties go to the first recorded
+  EXPECT_EQ(store.IndividualByRank(id, 4).fitness, Fitness::kUnstableFitness);
+  EXPECT_EQ(ErrorOf([&] { store.IndividualByRank(id, 5); }),
+            "--rank must be in [1, 4] (run 1 has 4 individuals), got 5");
+  EXPECT_EQ(store.IndividualById(id, 3).generation, 2);
+  EXPECT_EQ(ErrorOf([&] { store.IndividualById(id, 99); }),
+            "--individual: run 1 has no individual 99");
+
+  store.FinishRun(id, {{"best_fitness", 0.7}}, "Budget");
+  EXPECT_EQ(store.Load(id).status, "finished");
+  EXPECT_EQ(store.Load(id).stop_reason, "Budget");
+  EXPECT_EQ(store.Load(id).summary["best_fitness"], 0.7);
+  store.MarkResumed(id);
+  EXPECT_EQ(store.Load(id).status, "running");
+  store.FinishRun(id, {}, "Interrupted");
+  EXPECT_EQ(store.Runs().at(0).status, "interrupted");
+}
+
+TEST(StoreTest, TheLastGenerationMarksTheRunFinishedInItsOwnTransaction) {
+  const std::string path = FreshPath("stop");
+  RunStore store(path);
+  const int64_t id = store.BeginRun(Start());
+  FakeGeneration g(1);
+  g.stop = {"Budget"};
+  store.RecordGeneration(id, g.Record());
+  EXPECT_EQ(store.Load(id).status, "finished");
+  EXPECT_EQ(store.Load(id).stop_reason, "Budget");
+}
+
+TEST(StoreTest, UnknownRunsAndBadIdsAreNamed) {
+  const std::string path = FreshPath("unknown");
+  RunStore store(path);
+  EXPECT_EQ(ErrorOf([&] { store.Load(7); }), "run 7 is not in " + path);
+  EXPECT_EQ(ErrorOf([&] { store.Individuals(7); }), "run 7 is not in " + path);
+  EXPECT_EQ(ErrorOf([&] { store.MarkResumed(7); }), "run 7 is not in " + path);
+  EXPECT_EQ(ErrorOf([] { RunStore::ParseRunId("x7"); }),
+            "run id must be a positive integer, got 'x7'");
+  EXPECT_EQ(ErrorOf([] { RunStore::ParseRunId("0"); }),
+            "run id must be a positive integer, got '0'");
+  EXPECT_EQ(RunStore::ParseRunId("12"), 12);
+  const std::string missing = FreshPath("missing");
+  EXPECT_EQ(ErrorOf([&] { RunStore(missing, RunStore::Mode::kExisting); }),
+            missing + ": no such run database (evogait learn records runs into it)");
+  EXPECT_FALSE(fs::exists(missing));
+}
+
+TEST(StoreTest, AFileThatIsNotAnEvogaitDatabaseIsRefusedAndLeftAsItWas) {
+  const std::string text = FreshPath("text");
+  std::ofstream(text) << "hello, this is not SQLite at all, but it is long enough to look like "
+                         "a file with a header of one hundred bytes or more..................\n";
+  const std::string before = Bytes(text);
+  EXPECT_EQ(ErrorOf([&] { RunStore s(text); }), text + ": not an evogait database");
+  EXPECT_EQ(Bytes(text), before);
+  EXPECT_FALSE(fs::exists(text + "-wal"));
+
+  const std::string other = FreshPath("other");
+  Sql(other, "CREATE TABLE photos (id INTEGER PRIMARY KEY, path TEXT)");
+  const std::string other_before = Bytes(other);
+  EXPECT_EQ(ErrorOf([&] { RunStore s(other); }), other + ": not an evogait database");
+  EXPECT_EQ(ErrorOf([&] { RunStore s(other, RunStore::Mode::kExisting); }),
+            other + ": not an evogait database");
+  EXPECT_EQ(Bytes(other), other_before);
+}
+
+TEST(StoreTest, ANewerSchemaIsRefusedAndLeftAsItWas) {
+  const std::string path = FreshPath("newer");
+  {
+    RunStore store(path);
+    store.BeginRun(Start());
+  }
+  Sql(path,
+      "PRAGMA journal_mode = DELETE; UPDATE meta SET value = '2' WHERE key = "
+      "'schema_version'");
+  const std::string before = Bytes(path);
+  EXPECT_EQ(ErrorOf([&] { RunStore s(path); }),
+            path + ": schema version 2 is newer than this evogait's (1); use a newer evogait");
+  EXPECT_EQ(Bytes(path), before);
+}
+
+TEST(StoreTest, AFailedGenerationRollsBackAndLeavesTheDatabaseUnchanged) {
+  const std::string path = FreshPath("rollback");
+  RunStore store(path);
+  const int64_t id = store.BeginRun(Start());
+  store.RecordGeneration(id, FakeGeneration(1).Record());
+  // Another writer left a stats row of generation 2 behind: recording generation 2 fails on
+  // its third table, after the generation and its individuals were written.
+  Sql(path, "INSERT INTO optimizer_stats VALUES (1, 2, 'sigma', 1.0)");
+  EXPECT_THROW(store.RecordGeneration(id, FakeGeneration(2).Record()), std::runtime_error);
+  EXPECT_EQ(Count(path, "SELECT count(*) FROM generations"), 1);
+  EXPECT_EQ(Count(path, "SELECT count(*) FROM individuals"), 2);
+  EXPECT_EQ(Count(path, "SELECT count(*) FROM checkpoints"), 1);
+  EXPECT_EQ(store.Load(id).generations, 1);
+  EXPECT_EQ(store.Checkpoint(id).generation, 1);
+  // The connection is usable again.
+  Sql(path, "DELETE FROM optimizer_stats WHERE generation = 2");
+  store.RecordGeneration(id, FakeGeneration(2).Record());
+  EXPECT_EQ(store.Load(id).generations, 2);
+}
+
+TEST(StoreTest, SweepsListTheirGridAndRuns) {
+  const std::string path = FreshPath("sweep");
+  RunStore store(path);
+  const nlohmann::json grid = {{"sigma0", {0.05, 0.1}}, {"lambda", {25, 50}}};
+  const int64_t sweep = store.BeginSweep(grid, "seed002");
+  RunStart s = Start();
+  s.sweep_id = sweep;
+  const int64_t a = store.BeginRun(s);
+  store.BeginRun(Start());
+  const int64_t b = store.BeginRun(s);
+  const nlohmann::json j = store.Sweep(sweep);
+  EXPECT_EQ(j["grid"], grid);
+  EXPECT_EQ(j["name"], "seed002");
+  EXPECT_EQ(j["runs"], nlohmann::json({a, b}));
+  EXPECT_EQ(store.Load(a).sweep_id, sweep);
+  EXPECT_FALSE(store.Load(2).sweep_id.has_value());
+  EXPECT_EQ(ErrorOf([&] { store.Sweep(5); }), "sweep 5 is not in " + path);
+}
+
+TEST(StoreTest, TwoConnectionsWriteOneFileInTurn) {
+  const std::string path = FreshPath("two");
+  RunStore a(path), b(path);
+  const int64_t ra = a.BeginRun(Start());
+  const int64_t rb = b.BeginRun(Start());
+  for (int64_t g = 1; g <= 3; ++g) {
+    a.RecordGeneration(ra, FakeGeneration(g).Record());
+    b.RecordGeneration(rb, FakeGeneration(g).Record());
+  }
+  EXPECT_EQ(a.Individuals(rb).size(), 6u);
+  EXPECT_EQ(b.Load(ra).generations, 3);
+}
+
+// The store and the loop together: learn for three generations while recording, then resume
+// from the recorded checkpoint of generation 1; the individuals are the same, bit for bit.
+TEST(StoreResumeTest, ResumingFromTheStoreReproducesTheRecordedRun) {
+  const std::string path = FreshPath("resume");
+  RunStore store(path);
+  LearnConfig config;
+  config.budget = 36;  // 3 generations of 12
+  config.workers = 2;
+  config.seed = 11;
+  config.Set("episode.duration=1");
+  config.Set("episode.settle=0.2");
+  auto hooks_for = [&store](int64_t& run_id) {
+    LearnHooks h;
+    h.start = [&store, &run_id](const LearnResult& r) {
+      if (run_id != 0) return;
+      RunStart s;
+      s.config = r.config;
+      s.robot = r.robot;
+      s.gait = r.gait;
+      s.optimizer = r.optimizer;
+      s.fitness = r.fitness;
+      s.parameter_names = r.parameter_names;
+      s.model_text = r.robot_model->model_text();
+      s.toml_text = r.robot_model->toml_text();
+      run_id = store.BeginRun(s);
+    };
+    h.record = [&store, &run_id](const GenerationRecord& g) { store.RecordGeneration(run_id, g); };
+    return h;
+  };
+  int64_t first = 0;
+  const LearnResult straight = Learn(config, hooks_for(first));
+  ASSERT_EQ(store.Load(first).generations, 3);
+
+  // A second run stands for the killed one: generation 1 of the first, then resumed.
+  int64_t second = store.BeginRun(Start());
+  const LearnCheckpoint cp = store.Checkpoint(first, 1);
+  LearnHooks hooks = hooks_for(second);
+  hooks.resume = &cp;
+  const LearnResult resumed = Learn(LearnConfig::FromJson(store.Load(first).config), hooks);
+  const std::vector<StoredIndividual> a = store.Individuals(first), b = store.Individuals(second);
+  ASSERT_EQ(b.size(), 24u);
+  for (size_t i = 0; i < b.size(); ++i) {
+    EXPECT_EQ(b[i].genome, a[i + 12].genome) << i;
+    EXPECT_EQ(b[i].fitness, a[i + 12].fitness) << i;
+    EXPECT_EQ(b[i].metrics, a[i + 12].metrics) << i;
+  }
+  EXPECT_EQ(resumed.best_genome, straight.best_genome);
+  EXPECT_EQ(resumed.best.fitness, straight.best.fitness);
+  EXPECT_EQ(resumed.Summary()["best_speed_mps"], straight.Summary()["best_speed_mps"]);
+  EXPECT_EQ(store.Checkpoint(second).optimizer_state, store.Checkpoint(first).optimizer_state);
+}
+
+}  // namespace
+}  // namespace evogait
