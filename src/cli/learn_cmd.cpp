@@ -104,9 +104,11 @@ void AddLearn(CLI::App& app, int& status) {
       throw std::invalid_argument(fmt::format("--workers must be >= 0, got {}", config.workers));
     }
     CheckOutFolder(o->out);
-    // Open (or create) the database before learning: a bad file is refused at once.
+    // An existing database is checked at once; a new one is made once the run is resolved.
     std::unique_ptr<RunStore> store;
-    if (!o->no_db) store = std::make_unique<RunStore>(o->db, RunStore::Mode::kCreate);
+    if (!o->no_db && std::filesystem::exists(o->db)) {
+      store = std::make_unique<RunStore>(o->db, RunStore::Mode::kCreate);
+    }
     if (!o->init_from.empty()) {
       const int64_t id = RunStore::ParseRunId(o->init_from);
       const RunStore source(o->db, RunStore::Mode::kExisting);
@@ -124,7 +126,8 @@ void AddLearn(CLI::App& app, int& status) {
       std::cerr << fmt::format("starting from run {}'s best (individual {}, fitness {:.4f})\n", id,
                                best.id, best.fitness);
     }
-    const RecordedRun run = RunRecorded(config, store.get(), o->name, 0, nullptr);
+    const RecordedRun run =
+        RunRecorded(config, store.get(), o->no_db ? "" : o->db, o->name, 0, nullptr);
     status = ReportRun(run, config, o->out, o->json);
   });
 }

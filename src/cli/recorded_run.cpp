@@ -4,9 +4,11 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 namespace evogait::cli {
 namespace {
@@ -76,8 +78,9 @@ void CheckOutFolder(const std::string& dir) {
   }
 }
 
-RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& name,
-                        int64_t run_id, const LearnCheckpoint* resume) {
+RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& create_db,
+                        const std::string& name, int64_t run_id, const LearnCheckpoint* resume) {
+  std::unique_ptr<RunStore> owned;
   RecordedRun run;
   run.run_id = run_id;
   const bool tty = isatty(fileno(stderr));
@@ -97,9 +100,13 @@ RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::s
       std::cerr << line << "\n";
     }
   };
-  if (store) {
+  if (store || !create_db.empty()) {
     hooks.start = [&](const LearnResult& r) {
       if (run.run_id != 0) return;  // resuming: the run exists
+      if (!store) {
+        owned = std::make_unique<RunStore>(create_db, RunStore::Mode::kCreate);
+        store = owned.get();
+      }
       RunStart s;
       s.name = name.empty() ? fmt::format("{}-{}-{}", r.robot, r.gait, r.optimizer) : name;
       s.config = r.config;
@@ -114,7 +121,11 @@ RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::s
       run.run_id = store->BeginRun(s);
       std::cerr << fmt::format("run {} in {}\n", run.run_id, store->path());
     };
-    hooks.record = [&](const GenerationRecord& g) { store->RecordGeneration(run.run_id, g); };
+    hooks.record = [&](const GenerationRecord& g) {
+      const auto t0 = std::chrono::steady_clock::now();
+      store->RecordGeneration(run.run_id, g);
+      run.record_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
   }
   SignalGuard guard;
   hooks.interrupted = [] { return g_interrupted.load(); };
@@ -141,6 +152,11 @@ int ReportRun(const RecordedRun& run, const LearnConfig& config, const std::stri
       result.best.fitness, result.best.metrics.mean_speed, result.best.metrics.fell ? "yes" : "no",
       100 * result.best.metrics.non_foot_contact, result.evaluations, result.wall_s,
       summary["stop_reason"].get<std::string>(), out);
+  if (run.run_id != 0) {
+    std::cerr << fmt::format(
+        "recorded as run {} ({:.3f} s of writing, {:.2f} % of the wall time)\n", run.run_id,
+        run.record_s, result.wall_s > 0 ? 100 * run.record_s / result.wall_s : 0.0);
+  }
   const bool interrupted = summary["stop_reason"] == "Interrupted";
   if (interrupted && run.run_id != 0) {
     std::cerr << fmt::format("interrupted: continue with evogait resume {}\n", run.run_id);

@@ -22,15 +22,18 @@ void AddDbOption(CLI::App& cmd, std::string& db);
 
 struct RecordedRun {
   LearnResult result;
-  int64_t run_id = 0;  // 0: not recorded (--no-db)
+  int64_t run_id = 0;   // 0: not recorded (--no-db)
+  double record_s = 0;  // wall time spent writing generations into the database
 };
 
 // Runs the loop. With a store: a new run is begun (run_id == 0, resume == nullptr) or the run
 // `run_id` continues from `resume`; every generation is recorded and the run finished with its
 // summary. Ctrl-C (SIGINT) or SIGTERM ends the run after the current generation with stop
 // reason "Interrupted" (status "interrupted", resumable).
-RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& name,
-                        int64_t run_id, const LearnCheckpoint* resume);
+// `create_db` (with store null): the database file to create once the run is resolved, so that
+// a run refused for a bad robot or gait leaves no new file behind.
+RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& create_db,
+                        const std::string& name, int64_t run_id, const LearnCheckpoint* resume);
 
 // The final lines on stderr, the outputs in `out`, and with `json` the summary (with
 // "run_id" when recorded) on stdout. Returns the exit status (130 when interrupted).

@@ -38,7 +38,9 @@ void AddResume(CLI::App& app, int& status) {
     const int64_t id = RunStore::ParseRunId(o->run);
     RunStore store(o->db, RunStore::Mode::kExisting);
     const StoredRun run = store.Load(id);
-    if (run.status == "finished") {
+    // A run killed between its last generation and its summary is finished but has no summary
+    // yet: resuming it runs no generation and writes the summary.
+    if (run.status == "finished" && !run.summary.is_null()) {
       std::cerr << fmt::format("run {} already finished ({}); nothing to resume\n", id,
                                run.stop_reason);
       if (o->json) std::cout << run.summary.dump(2) << "\n";
@@ -57,7 +59,7 @@ void AddResume(CLI::App& app, int& status) {
     store.MarkResumed(id);
     std::cerr << fmt::format("resuming run {} after generation {} ({} evaluations)\n", id,
                              checkpoint.generation, checkpoint.loop.evaluations);
-    const RecordedRun result = RunRecorded(config, &store, run.name, id, &checkpoint);
+    const RecordedRun result = RunRecorded(config, &store, "", run.name, id, &checkpoint);
     status = ReportRun(result, config, o->out, o->json);
   });
 }

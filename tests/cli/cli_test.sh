@@ -26,6 +26,7 @@ check bench-bad-dim 2 "$bin" bench optimizers functions --dim 1
 check throughput-help 0 "$bin" bench throughput --help
 check learn-help 0 "$bin" learn --help
 out=$(mktemp -d)
+cd "$out"  # learn records into ./evogait.db
 check learn-bad-robot 2 "$bin" learn --robot hexapod --out "$out/a"
 grep -q "unknown robot 'hexapod'" /tmp/evogait_cli_err.$$ || { echo "FAIL learn-bad-robot message"; fail=1; }
 check learn-bad-gait 2 "$bin" learn --gait moonwalk --out "$out/a"
@@ -35,6 +36,7 @@ grep -q "cmaes: setting 'sigma0' must be > 0, got -1" /tmp/evogait_cli_err.$$ ||
   { echo "FAIL learn-bad-setting message"; cat /tmp/evogait_cli_err.$$; fail=1; }
 check learn-bad-out 2 "$bin" learn --out /nonexistent/dir/out
 [ -e "$out/a" ] && { echo "FAIL bad input left $out/a behind"; fail=1; }
+[ -e "$out/evogait.db" ] && { echo "FAIL bad input left a run database behind"; fail=1; }
 # A tiny real run: one JSON object on stdout, the three files in --out.
 check learn-tiny 0 "$bin" learn --budget 12 --set episode.duration=0.5 --out "$out/run" --json
 for key in best_fitness best_speed_mps fell non_foot_contact evaluations wall_s stop_reason; do
@@ -49,6 +51,6 @@ check learn-config 0 "$bin" learn --config "$out/c.toml" --seed 4 --out "$out/ru
 grep -q '"evaluations": 12' /tmp/evogait_cli_out.$$ || { echo "FAIL --config budget"; fail=1; }
 grep -q '"seed": 4' "$out/run2/best.json" || { echo "FAIL --seed over --config"; fail=1; }
 check learn-bad-budget 2 "$bin" learn --budget 0 --out "$out/run3"
-rm -rf "$out"
+cd / && rm -rf "$out"
 rm -f /tmp/evogait_cli_out.$$ /tmp/evogait_cli_err.$$
 exit $fail

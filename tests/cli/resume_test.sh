@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# End-to-end checks of the run database (issue #4): kill -9 and resume (bench/kill_resume.sh,
+# a few trials), two learns writing one file at once, runs/show/export/replay/--init-from, and
+# bad input (unknown run, a file that is not an evogait database, a newer schema, a read-only
+# database): exit 2, one line, the file unchanged.
+set -u
+bin="$1"
+here="$(cd "$(dirname "$0")" && pwd)"
+fail=0
+work=$(mktemp -d)
+chmod 755 "$work"
+trap 'rm -rf "$work"' EXIT
+out="$work/out" err="$work/err"
+check() {  # check NAME EXPECTED_STATUS COMMAND...
+  local name="$1" want="$2"; shift 2
+  "$@" >"$out" 2>"$err"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    echo "FAIL $name: exit $got, want $want"; cat "$err"; fail=1
+  else
+    echo "ok   $name"
+  fi
+}
+says() {  # says NAME TEXT: stderr holds TEXT
+  grep -qF -- "$2" "$err" || { echo "FAIL $1: stderr lacks '$2'"; cat "$err"; fail=1; }
+}
+tiny=(--budget 24 --set episode.duration=1 --set episode.settle=0.2 --workers 1)
+
+# Kill -9 at several moments, once inside a transaction, then resume: bit-identical.
+check kill-resume 0 "$here/../../bench/kill_resume.sh" "$bin" 3 48
+cat "$out"
+
+# Two learns writing one database file at the same time both complete.
+db="$work/two.db"
+"$bin" learn "${tiny[@]}" --seed 1 --db "$db" --out "$work/a" --json >"$work/a.json" 2>/dev/null &
+p1=$!
+"$bin" learn "${tiny[@]}" --seed 2 --db "$db" --out "$work/b" --json >"$work/b.json" 2>/dev/null &
+p2=$!
+wait $p1; r1=$?
+wait $p2; r2=$?
+[ $r1 -eq 0 ] && [ $r2 -eq 0 ] || { echo "FAIL concurrent learns: exit $r1 and $r2"; fail=1; }
+[ "$(sqlite3 "$db" "SELECT count(*) FROM runs WHERE status = 'finished'")" = 2 ] ||
+  { echo "FAIL concurrent learns: not both finished"; fail=1; }
+[ "$(sqlite3 "$db" "SELECT count(*) FROM individuals")" = 48 ] ||
+  { echo "FAIL concurrent learns: individuals missing"; fail=1; }
+[ "$(sqlite3 "$db" "PRAGMA integrity_check")" = ok ] || { echo "FAIL concurrent integrity"; fail=1; }
+grep -q '"run_id"' "$work/a.json" || { echo "FAIL learn --json lacks run_id"; fail=1; }
+echo "ok   concurrent-learns"
+
+# Looking at runs.
+check runs 0 "$bin" runs --db "$db"
+grep -q "quadruped-oscillator-cmaes" "$out" || { echo "FAIL runs lists no run"; fail=1; }
+check runs-json 0 "$bin" runs --db "$db" --json
+[ "$(grep -c '"status": "finished"' "$out")" = 2 ] || { echo "FAIL runs --json status"; fail=1; }
+check show 0 "$bin" show 1 --db "$db"
+grep -q "stop reason: Budget" "$out" || { echo "FAIL show stop reason"; fail=1; }
+check show-json 0 "$bin" show 2 --db "$db" --json
+grep -q '"genome_vector"' "$out" || { echo "FAIL show --json best genome"; fail=1; }
+check export-csv 0 "$bin" export 1 --db "$db" --format csv -o "$work/csv"
+[ "$(wc -l <"$work/csv/individuals.csv")" = 25 ] || { echo "FAIL export individuals.csv"; fail=1; }
+[ -s "$work/csv/generations.csv" ] || { echo "FAIL export generations.csv"; fail=1; }
+check export-json 0 "$bin" export 1 --db "$db" --format json -o "$work/run1.json"
+grep -q '"individuals"' "$work/run1.json" || { echo "FAIL export json"; fail=1; }
+check export-bad-format 2 "$bin" export 1 --db "$db" --format xls
+says export-bad-format "--format must be csv or json, got 'xls'"
+check replay 0 "$bin" replay 1 --db "$db"
+grep -q "matches" "$out" || { echo "FAIL replay does not say it matches"; fail=1; }
+check replay-rank 0 "$bin" replay 2 --db "$db" --rank 5 --json
+grep -q '"match": true' "$out" || { echo "FAIL replay --rank"; fail=1; }
+cp "$db" "$work/tampered.db"
+sqlite3 "$work/tampered.db" "UPDATE individuals SET fitness = fitness + 1 WHERE id = 3"
+check replay-mismatch 1 "$bin" replay 1 --db "$work/tampered.db" --individual 3
+says replay-mismatch "evogait: replay: individual 3 of run 1 scores"
+check resume-finished 0 "$bin" resume 1 --db "$db" --json
+says resume-finished "run 1 already finished (Budget); nothing to resume"
+check init-from 0 "$bin" learn --init-from 1 --db "$db" --fitness robust --budget 12 \
+  --set episode.duration=1 --out "$work/c" --json
+says init-from "starting from run 1's best"
+best=$(sqlite3 "$db" "SELECT genome FROM individuals WHERE run_id = 1 ORDER BY fitness DESC, id LIMIT 1")
+init=$(sqlite3 "$db" "SELECT json_extract(config, '$.initial_genome') FROM runs WHERE id = 3")
+[ "$best" = "$init" ] || { echo "FAIL init-from genome: $init, want $best"; fail=1; }
+[ "$(sqlite3 "$db" "SELECT fitness FROM runs WHERE id = 3")" = robust ] ||
+  { echo "FAIL init-from keeps its own --fitness"; fail=1; }
+check no-db 0 "$bin" learn "${tiny[@]}" --no-db --db "$work/none.db" --out "$work/d" --json
+[ -e "$work/none.db" ] && { echo "FAIL --no-db created a database"; fail=1; }
+grep -q '"run_id"' "$out" && { echo "FAIL --no-db printed a run_id"; fail=1; }
+
+# Bad input: exit 2, one line, nothing changed.
+check unknown-run 2 "$bin" show 99 --db "$db"
+says unknown-run "evogait: run 99 is not in $db"
+check unknown-run-resume 2 "$bin" resume 99 --db "$db"
+check bad-run-id 2 "$bin" replay abc --db "$db"
+says bad-run-id "run id must be a positive integer, got 'abc'"
+check missing-db 2 "$bin" runs --db "$work/nothing.db"
+says missing-db "no such run database"
+[ -e "$work/nothing.db" ] && { echo "FAIL runs created a database"; fail=1; }
+printf 'name,value\nnot,sqlite\n' >"$work/notes.csv"
+cp "$work/notes.csv" "$work/notes.orig"
+check not-evogait 2 "$bin" learn "${tiny[@]}" --db "$work/notes.csv" --out "$work/e"
+says not-evogait "evogait: $work/notes.csv: not an evogait database"
+cmp -s "$work/notes.csv" "$work/notes.orig" || { echo "FAIL not-evogait file changed"; fail=1; }
+[ -e "$work/e" ] && { echo "FAIL bad database left an output folder"; fail=1; }
+cp "$db" "$work/newer.db"
+sqlite3 "$work/newer.db" "UPDATE meta SET value = '9' WHERE key = 'schema_version'"
+sqlite3 "$work/newer.db" "PRAGMA wal_checkpoint(TRUNCATE)" >/dev/null
+sum=$(sha256sum <"$work/newer.db")
+check newer-schema 2 "$bin" runs --db "$work/newer.db"
+says newer-schema "schema version 9 is newer than this evogait's (1); use a newer evogait"
+[ "$(sha256sum <"$work/newer.db")" = "$sum" ] || { echo "FAIL newer schema file changed"; fail=1; }
+# A read-only database (as root, through an unprivileged user: root may write anything).
+cp "$db" "$work/ro.db"
+sqlite3 "$work/ro.db" "PRAGMA wal_checkpoint(TRUNCATE)" >/dev/null
+chmod 444 "$work/ro.db"
+as=()
+if [ "$(id -u)" -eq 0 ]; then as=(setpriv --reuid=65534 --regid=65534 --clear-groups); fi
+mkdir -p "$work/ro-out" && chmod 777 "$work/ro-out"
+sum=$(sha256sum <"$work/ro.db")
+check read-only 2 "${as[@]}" "$bin" learn "${tiny[@]}" --db "$work/ro.db" --out "$work/ro-out/x"
+says read-only "ro.db: cannot write the run database (read-only)"
+check read-only-resume 2 "${as[@]}" "$bin" resume 1 --db "$work/ro.db" --out "$work/ro-out/y"
+[ "$(sha256sum <"$work/ro.db")" = "$sum" ] || { echo "FAIL read-only file changed"; fail=1; }
+exit $fail
