@@ -28,16 +28,16 @@ for t in $(seq 1 "$trials"); do
   if [ $((t % 4)) -eq 1 ]; then
     gen=$(( (t / 4) % (ref_gens - 1) + 1 ))
     how="in the commit of generation $gen"
-    (EVOGAIT_TEST_KILL_IN_COMMIT=$gen exec "$bin" "${learn[@]}" --db "$db" --out "$work/o$t" \
-      >/dev/null 2>&1)
+    { (EVOGAIT_TEST_KILL_IN_COMMIT=$gen exec "$bin" "${learn[@]}" --db "$db" \
+      --out "$work/o$t" >/dev/null 2>&1); } 2>/dev/null
   else
-    delay=$(awk -v s="$RANDOM" -v w="$ref_s" 'BEGIN { srand(s); printf "%.2f", 0.2 + rand() * w }')
+    delay=$(awk -v s="$RANDOM" -v w="$ref_s" 'BEGIN { srand(s); printf "%.2f", 0.2 + rand() * 0.8 * w }')
     how="after ${delay} s"
     "$bin" "${learn[@]}" --db "$db" --out "$work/o$t" >/dev/null 2>&1 &
     pid=$!
     sleep "$delay"
     kill -9 "$pid" 2>/dev/null
-    wait "$pid" 2>/dev/null
+    { wait "$pid"; } 2>/dev/null
   fi
   if [ ! -e "$db" ] || [ "$(sqlite3 "$db" "SELECT count(*) FROM runs")" = "0" ]; then
     echo "trial $t: killed $how before the run was recorded: nothing to resume"

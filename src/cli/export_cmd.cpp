@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -67,8 +68,9 @@ nlohmann::json IndividualJson(const StoredIndividual& s, const std::vector<std::
 // One row per object, its nested objects flattened into dotted columns (metrics.mean_speed,
 // genome.hip_amp, flags.fell, stats.sigma).
 std::string Csv(const std::vector<nlohmann::json>& rows) {
-  std::vector<std::string> columns;
-  std::set<std::string> seen;
+  // Identity first, then the rest by name.
+  std::vector<std::string> columns = {"id", "generation", "index", "fitness"};
+  std::set<std::string> seen(columns.begin(), columns.end());
   std::vector<nlohmann::json> flat;
   for (const nlohmann::json& r : rows) {
     nlohmann::json f = nlohmann::json::object();
@@ -86,6 +88,10 @@ std::string Csv(const std::vector<nlohmann::json>& rows) {
     }
     flat.push_back(std::move(f));
   }
+  std::erase_if(columns, [&](const std::string& c) {
+    return std::none_of(flat.begin(), flat.end(),
+                        [&](const nlohmann::json& f) { return f.contains(c); });
+  });
   std::string out = fmt::format("{}\n", fmt::join(columns, ","));
   for (const nlohmann::json& f : flat) {
     for (size_t c = 0; c < columns.size(); ++c) {

@@ -409,6 +409,19 @@ void RunStore::RecordGeneration(int64_t run_id, const GenerationRecord& r) {
   const GenerationReport& g = r.report;
   Transaction t(*this);
   {
+    // Generations only move forward: a second process resuming a run that is still being
+    // written is refused here instead of interleaving with it.
+    Statement q = Prepare(db_, *this, "SELECT generations FROM runs WHERE id = ?");
+    q.Bind(1, run_id);
+    if (!q.Step()) throw std::invalid_argument(fmt::format("run {} is not in {}", run_id, path_));
+    if (q.Int(0) >= g.generation) {
+      throw std::invalid_argument(fmt::format(
+          "run {} already has {} generations recorded, this process is at generation {}: is "
+          "another process writing it?",
+          run_id, q.Int(0), g.generation));
+    }
+  }
+  {
     Statement q = Prepare(db_, *this,
                           "INSERT INTO generations (run_id, generation, evaluations, "
                           "best_fitness, best_speed, generation_best, generation_mean, "

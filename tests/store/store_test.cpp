@@ -211,6 +211,18 @@ TEST(StoreTest, TheLastGenerationMarksTheRunFinishedInItsOwnTransaction) {
   EXPECT_EQ(store.Load(id).stop_reason, "Budget");
 }
 
+TEST(StoreTest, AGenerationIsRecordedOnceOnly) {
+  const std::string path = FreshPath("once");
+  RunStore store(path);
+  const int64_t id = store.BeginRun(Start());
+  store.RecordGeneration(id, FakeGeneration(1).Record());
+  store.RecordGeneration(id, FakeGeneration(2).Record());
+  EXPECT_EQ(ErrorOf([&] { store.RecordGeneration(id, FakeGeneration(2).Record()); }),
+            "run 1 already has 2 generations recorded, this process is at generation 2: is "
+            "another process writing it?");
+  EXPECT_EQ(store.Individuals(id).size(), 4u);
+}
+
 TEST(StoreTest, UnknownRunsAndBadIdsAreNamed) {
   const std::string path = FreshPath("unknown");
   RunStore store(path);
