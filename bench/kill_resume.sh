@@ -31,17 +31,22 @@ for t in $(seq 1 "$trials"); do
     { (EVOGAIT_TEST_KILL_IN_COMMIT=$gen exec "$bin" "${learn[@]}" --db "$db" \
       --out "$work/o$t" >/dev/null 2>&1); } 2>/dev/null
   else
-    delay=$(awk -v s="$RANDOM" -v w="$ref_s" 'BEGIN { srand(s); printf "%.2f", 0.2 + rand() * 0.8 * w }')
+    delay=$(awk -v s="$RANDOM" -v w="$ref_s" 'BEGIN { srand(s); printf "%.2f", rand() * 0.8 * w }')
     how="after ${delay} s"
     "$bin" "${learn[@]}" --db "$db" --out "$work/o$t" >/dev/null 2>&1 &
     pid=$!
+    # The delay counts from the moment the run is in the database (before it, a kill leaves
+    # nothing to resume and proves nothing).
+    for _ in $(seq 1 200); do
+      [ "$(sqlite3 "$db" "SELECT count(*) FROM runs" 2>/dev/null)" = 1 ] && break
+      sleep 0.02
+    done
     sleep "$delay"
     kill -9 "$pid" 2>/dev/null
     { wait "$pid"; } 2>/dev/null
   fi
   if [ ! -e "$db" ] || [ "$(sqlite3 "$db" "SELECT count(*) FROM runs")" = "0" ]; then
-    echo "trial $t: killed $how before the run was recorded: nothing to resume"
-    ok=$((ok + 1))
+    echo "trial $t: killed $how before the run was recorded: FAILED to test anything"
     continue
   fi
   integrity=$(sqlite3 "$db" "PRAGMA integrity_check")

@@ -85,6 +85,24 @@ check no-db 0 "$bin" learn "${tiny[@]}" --no-db --db "$work/none.db" --out "$wor
 [ -e "$work/none.db" ] && { echo "FAIL --no-db created a database"; fail=1; }
 grep -q '"run_id"' "$out" && { echo "FAIL --no-db printed a run_id"; fail=1; }
 
+# SIGTERM (or Ctrl-C) ends a run after its generation: "interrupted", exit 130, resumable.
+"$bin" learn --budget 600 --set episode.duration=1 --workers 1 --db "$work/int.db" \
+  --out "$work/i" >/dev/null 2>"$work/int.err" &
+pid=$!
+for _ in $(seq 1 100); do
+  [ "$(sqlite3 "$work/int.db" "SELECT generations FROM runs" 2>/dev/null)" = 0 ] || break
+  sleep 0.1
+done
+kill -TERM $pid
+wait $pid
+rc=$?
+[ $rc -eq 130 ] || { echo "FAIL interrupted learn: exit $rc, want 130"; cat "$work/int.err"; fail=1; }
+[ "$(sqlite3 "$work/int.db" "SELECT status FROM runs")" = interrupted ] ||
+  { echo "FAIL interrupted status"; fail=1; }
+grep -qF "interrupted: continue with evogait resume 1" "$work/int.err" ||
+  { echo "FAIL interrupted hint"; fail=1; }
+echo "ok   interrupted"
+
 # Bad input: exit 2, one line, nothing changed.
 check unknown-run 2 "$bin" show 99 --db "$db"
 says unknown-run "evogait: run 99 is not in $db"

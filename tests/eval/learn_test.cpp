@@ -211,6 +211,15 @@ TEST(LearnResumeTest, AResumedRunThatHadAlreadyStoppedRunsNoExtraGeneration) {
   EXPECT_EQ(resumed.best_genome, straight.best_genome);
 }
 
+TEST(LearnResumeTest, AnInterruptedRunStopsAfterTheCurrentGeneration) {
+  Captured c;
+  LearnHooks hooks = Capture(c);
+  hooks.interrupted = [] { return true; };
+  const LearnResult r = Learn(Tiny(1), hooks);
+  EXPECT_EQ(c.genomes.size(), 1u);
+  EXPECT_EQ(r.stop_reasons, std::vector<std::string>{"Interrupted"});
+}
+
 TEST(LearnConfigTest, JsonRoundTripKeepsEverySetting) {
   LearnConfig c = Tiny(3);
   c.Set("optimizer.sigma0=0.2");
