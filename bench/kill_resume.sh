@@ -38,7 +38,7 @@ for t in $(seq 1 "$trials"); do
     # The delay counts from the moment the run is in the database (before it, a kill leaves
     # nothing to resume and proves nothing).
     for _ in $(seq 1 200); do
-      [ "$(sqlite3 "$db" "SELECT count(*) FROM runs" 2>/dev/null)" = 1 ] && break
+      [ -s "$db" ] && [ "$(sqlite3 "$db" "SELECT count(*) FROM runs" 2>/dev/null)" = 1 ] && break
       sleep 0.02
     done
     sleep "$delay"

@@ -68,9 +68,10 @@ grep -q "matches" "$out" || { echo "FAIL replay does not say it matches"; fail=1
 check replay-rank 0 "$bin" replay 2 --db "$db" --rank 5 --json
 grep -q '"match": true' "$out" || { echo "FAIL replay --rank"; fail=1; }
 cp "$db" "$work/tampered.db"
-sqlite3 "$work/tampered.db" "UPDATE individuals SET fitness = fitness + 1 WHERE id = 3"
-check replay-mismatch 1 "$bin" replay 1 --db "$work/tampered.db" --individual 3
-says replay-mismatch "evogait: replay: individual 3 of run 1 scores"
+first=$(sqlite3 "$db" "SELECT min(id) FROM individuals WHERE run_id = 1")
+sqlite3 "$work/tampered.db" "UPDATE individuals SET fitness = fitness + 1 WHERE id = $first"
+check replay-mismatch 1 "$bin" replay 1 --db "$work/tampered.db" --individual "$first"
+says replay-mismatch "evogait: replay: individual $first of run 1 scores"
 check resume-finished 0 "$bin" resume 1 --db "$db" --json
 says resume-finished "run 1 already finished (Budget); nothing to resume"
 check init-from 0 "$bin" learn --init-from 1 --db "$db" --fitness robust --budget 12 \
@@ -90,7 +91,9 @@ grep -q '"run_id"' "$out" && { echo "FAIL --no-db printed a run_id"; fail=1; }
   --out "$work/i" >/dev/null 2>"$work/int.err" &
 pid=$!
 for _ in $(seq 1 100); do
-  [ "$(sqlite3 "$work/int.db" "SELECT generations FROM runs" 2>/dev/null)" = 0 ] || break
+  [ -s "$work/int.db" ] &&
+    [ "$(sqlite3 "$work/int.db" "SELECT generations FROM runs" 2>/dev/null)" -ge 1 ] 2>/dev/null &&
+    break
   sleep 0.1
 done
 kill -TERM $pid
