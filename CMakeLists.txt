@@ -27,6 +27,7 @@ find_package(fmt REQUIRED)
 # MuJoCo 2.2.2's CMake config refers to libqhull's headers: libqhull-dev must be installed.
 find_package(mujoco REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 configure_file(include/evogait/version.hpp.in ${CMAKE_BINARY_DIR}/generated/evogait/version.hpp @ONLY)
 
@@ -53,10 +54,11 @@ add_library(evogait
   src/fitness/fitness.cpp
   src/eval/evaluator.cpp
   src/eval/learn.cpp
+  src/store/store.cpp
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
-                      PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus)
+                      PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus SQLite::SQLite3)
 # Built-in robots are found under the source tree's robots/ unless EVOGAIT_DATA points
 # elsewhere.
 target_compile_definitions(evogait PRIVATE EVOGAIT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -73,6 +75,12 @@ target_link_libraries(evogait_bench PUBLIC evogait PRIVATE Eigen3::Eigen fmt::fm
 add_executable(evogait_cli
   src/cli/main.cpp
   src/cli/learn_cmd.cpp
+  src/cli/resume_cmd.cpp
+  src/cli/runs_cmd.cpp
+  src/cli/show_cmd.cpp
+  src/cli/export_cmd.cpp
+  src/cli/replay_cmd.cpp
+  src/cli/recorded_run.cpp
   src/cli/bench_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)
@@ -108,14 +116,18 @@ if(EVOGAIT_BUILD_TESTS)
     tests/fitness/fitness_test.cpp
     tests/eval/evaluator_test.cpp
     tests/eval/learn_test.cpp
+    tests/store/store_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt
-                        mujoco::mujoco GTest::gtest_main)
+                        mujoco::mujoco SQLite::SQLite3 GTest::gtest_main)
   gtest_discover_tests(evogait_tests DISCOVERY_TIMEOUT 60)
 
   # End-to-end tests of the program: exit codes, --help, --json shapes.
   add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:evogait_cli>)
+  # The run database: kill -9 and resume, concurrent writers, runs/show/export/replay, bad input.
+  add_test(NAME cli_resume
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/resume_test.sh $<TARGET_FILE:evogait_cli>)
 endif()
 
 if(EVOGAIT_BUILD_BENCH)
