@@ -27,8 +27,24 @@ find_package(fmt REQUIRED)
 # MuJoCo 2.2.2's CMake config refers to libqhull's headers: libqhull-dev must be installed.
 find_package(mujoco REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# Offscreen rendering for `evogait video` (EGL surfaceless, no X server).
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+# The report viewer (web/) is bundled with npm at build time and compiled into the library.
+find_program(EVOGAIT_NPM npm REQUIRED)
+find_program(EVOGAIT_NODE node REQUIRED)
 
 configure_file(include/evogait/version.hpp.in ${CMAKE_BINARY_DIR}/generated/evogait/version.hpp @ONLY)
+
+set(EVOGAIT_VIEWER_JS ${CMAKE_BINARY_DIR}/web/viewer.js)
+set(EVOGAIT_VIEWER_CPP ${CMAKE_BINARY_DIR}/generated/viewer_bundle.cpp)
+file(GLOB EVOGAIT_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/src/*.js)
+add_custom_command(
+  OUTPUT ${EVOGAIT_VIEWER_JS} ${EVOGAIT_VIEWER_CPP}
+  COMMAND ${EVOGAIT_NPM} run --silent build -- ${EVOGAIT_VIEWER_JS} ${EVOGAIT_VIEWER_CPP}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/web
+  DEPENDS ${EVOGAIT_VIEWER_SOURCES} web/build.mjs web/package.json web/package-lock.json
+  COMMENT "Bundling the report viewer (web/) into viewer_bundle.cpp"
+  VERBATIM)
 
 # The library: every part of evogait except the command-line front end.
 add_library(evogait
@@ -53,10 +69,13 @@ add_library(evogait
   src/fitness/fitness.cpp
   src/eval/evaluator.cpp
   src/eval/learn.cpp
+  src/report/report.cpp
+  src/report/video.cpp
+  ${EVOGAIT_VIEWER_CPP}
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
-                      PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus)
+                      PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus OpenGL::EGL)
 # Built-in robots are found under the source tree's robots/ unless EVOGAIT_DATA points
 # elsewhere.
 target_compile_definitions(evogait PRIVATE EVOGAIT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -73,6 +92,8 @@ target_link_libraries(evogait_bench PUBLIC evogait PRIVATE Eigen3::Eigen fmt::fm
 add_executable(evogait_cli
   src/cli/main.cpp
   src/cli/learn_cmd.cpp
+  src/cli/report_cmd.cpp
+  src/cli/video_cmd.cpp
   src/cli/bench_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)

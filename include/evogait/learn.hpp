@@ -86,7 +86,8 @@ struct LearnResult {
 LearnResult Learn(const LearnConfig& config,
                   const std::function<void(const GenerationReport&)>& progress = {});
 
-// Writes best.json, gait_cycle.csv and generations.csv into `dir` (created when missing),
+// Writes best.json, gait_cycle.csv, generations.csv and run.json (everything `evogait report`
+// and `evogait video` need, see report.hpp) into `dir` (created when missing),
 // each through a temporary file renamed into place, so nothing half-written is left.
 void WriteLearnOutputs(const LearnResult& result, const LearnConfig& config,
                        const std::string& dir);

@@ -8,6 +8,8 @@
 namespace evogait::cli {
 
 void AddLearn(CLI::App& app, int& status);
+void AddReport(CLI::App& app, int& status);
+void AddVideo(CLI::App& app, int& status);
 void AddBenchOptimizers(CLI::App& bench, int& status);
 void AddBenchThroughput(CLI::App& bench, int& status);
 

@@ -18,6 +18,7 @@
 #include "evogait/gait.hpp"
 #include "evogait/learn.hpp"
 #include "evogait/registry.hpp"
+#include "evogait/report.hpp"
 #include "evogait/robot.hpp"
 
 namespace evogait::cli {
@@ -29,6 +30,7 @@ void AddLearn(CLI::App& app, int& status) {
     std::string config_file;
     std::string out = "evogait-out";
     bool json = false;
+    bool video = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -66,6 +68,8 @@ void AddLearn(CLI::App& app, int& status) {
                   "[gait], [fitness], [episode])");
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object at the end; progress goes to stderr");
+  cmd->add_flag("--video", o->video,
+                "Also render the best individual into best.mp4 in --out (needs ffmpeg and EGL)");
   cmd->callback([o, cmd, &status] {
     // The file first, then the options actually given on the command line over it.
     evogait::LearnConfig config;
@@ -96,6 +100,8 @@ void AddLearn(CLI::App& app, int& status) {
       throw std::invalid_argument(
           fmt::format("--out: '{}' is not a folder and cannot be created", o->out));
     }
+    // Refuse a video that cannot be made before learning, not after.
+    if (o->video) evogait::CheckVideoAvailable();
     const bool tty = isatty(fileno(stderr));
     const int64_t budget = config.budget > 0 ? config.budget : evogait::LearnConfig::kDefaultBudget;
     auto progress = [&](const evogait::GenerationReport& r) {
@@ -118,10 +124,22 @@ void AddLearn(CLI::App& app, int& status) {
     std::cerr << fmt::format(
         "best fitness {:.4f}, {:.3f} m/s, fell: {}, non-foot contact {:.1f} %; "
         "{} evaluations in {:.1f} s ({}); wrote {}/best.json, "
-        "gait_cycle.csv, generations.csv\n",
+        "gait_cycle.csv, generations.csv, run.json\n",
         result.best.fitness, result.best.metrics.mean_speed,
         result.best.metrics.fell ? "yes" : "no", 100 * result.best.metrics.non_foot_contact,
         result.evaluations, result.wall_s, summary["stop_reason"].get<std::string>(), o->out);
+    // The report (and the video) from the finished run: the files above stay when they fail.
+    const std::string name = out.lexically_normal().filename().string();
+    const evogait::ReportRun run = evogait::ReportRunFromResult(result, name);
+    const std::string report = (out / "report.html").string();
+    evogait::WriteReport({run}, report);
+    std::cerr << "report: " << report << "\n";
+    if (o->video) {
+      const std::string video = (out / "best.mp4").string();
+      const evogait::VideoStats v = evogait::RenderVideo(run, {}, video);
+      std::cerr << fmt::format("video: {} ({} frames, {:.1f} rendered frames/s)\n", video, v.frames,
+                               v.render_fps());
+    }
     if (o->json) std::cout << summary.dump(2) << "\n";
     status = 0;
   });

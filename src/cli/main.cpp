@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   int status = 0;
 
   evogait::cli::AddLearn(app, status);
+  evogait::cli::AddReport(app, status);
+  evogait::cli::AddVideo(app, status);
   CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);

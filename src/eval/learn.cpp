@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "evogait/registry.hpp"
+#include "evogait/report.hpp"
 #include "evogait/version.hpp"
 
 namespace evogait {
@@ -431,6 +432,10 @@ void WriteLearnOutputs(const LearnResult& result, const LearnConfig& config,
   WriteAtomically(fs::path(dir) / "best.json", best.dump(2) + "\n");
   WriteAtomically(fs::path(dir) / "gait_cycle.csv", csv);
   WriteAtomically(fs::path(dir) / "generations.csv", log);
+  // Everything the report and the video need, the robot's model text included (issue #5).
+  const std::string name = fs::path(dir).lexically_normal().filename().string();
+  WriteAtomically(fs::path(dir) / "run.json",
+                  ReportRunToJson(ReportRunFromResult(result, name)).dump() + "\n");
 }
 
 }  // namespace evogait

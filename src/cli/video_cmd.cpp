@@ -1,0 +1,100 @@
+// `evogait video OUT -o best.mp4`: the best individual rendered offscreen by MuJoCo, encoded by
+// ffmpeg.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "commands.hpp"
+#include "evogait/report.hpp"
+
+namespace evogait::cli {
+
+VideoOptions ParseVideoSize(const std::string& size, VideoOptions o) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X')) {
+    throw std::invalid_argument(fmt::format("--size: expected WxH (e.g. 640x480), got '{}'", size));
+  }
+  o.width = w;
+  o.height = h;
+  return o;
+}
+
+void AddVideo(CLI::App& app, int& status) {
+  struct Options {
+    std::string run;
+    std::string out;
+    double seconds = 0;
+    double fps = 0;
+    std::string size;
+    bool gif = false;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "video",
+      "Render the best individual of a run walking, with MuJoCo's renderer offscreen (EGL, no X "
+      "server) and a camera tracking the torso, into an H.264 MP4 (or an animated GIF with "
+      "--gif) through ffmpeg. Falls are shown: the replay does not stop at one.");
+  cmd->add_option("run", o->run, "Output folder of evogait learn (--out)")->required();
+  cmd->add_option("-o,--out", o->out,
+                  "The file to write (default best.mp4, or best.gif with --gif)");
+  cmd->add_option("--seconds", o->seconds, "Length in seconds (default: the run's episode)");
+  cmd->add_option("--size", o->size,
+                  "WxH in pixels, even numbers (default 640x480; 320x240 for GIF)");
+  cmd->add_option("--fps", o->fps,
+                  "Frames per second (default: the control rate over a whole number nearest 30, "
+                  "25 at 50 Hz; nearest 15 for GIF)");
+  cmd->add_flag("--gif", o->gif, "A small animated GIF (ffmpeg palettegen/paletteuse)");
+  cmd->add_flag("--json", o->json,
+                "Print {\"path\", \"frames\", \"fps\", \"width\", \"height\", \"render_fps\", "
+                "\"total_s\"} on stdout");
+  cmd->callback([o, cmd, &status] {
+    VideoOptions v;
+    v.gif = o->gif;
+    if (o->gif) {
+      v.width = 320;
+      v.height = 240;
+    }
+    if (!o->size.empty()) v = ParseVideoSize(o->size, v);
+    if (cmd->count("--seconds") && !(o->seconds > 0)) {
+      throw std::invalid_argument(fmt::format("--seconds must be > 0, got {}", o->seconds));
+    }
+    if (cmd->count("--fps") && !(o->fps > 0 && o->fps <= 240)) {
+      throw std::invalid_argument(fmt::format("--fps must be in (0, 240], got {}", o->fps));
+    }
+    v.seconds = o->seconds;
+    v.fps = o->fps;
+    const std::string out = !o->out.empty() ? o->out : o->gif ? "best.gif" : "best.mp4";
+    const std::filesystem::path p(out);
+    if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path())) {
+      throw std::invalid_argument(
+          fmt::format("--out: folder '{}' does not exist", p.parent_path().string()));
+    }
+    const ReportRun run = LoadReportRun(o->run);
+    const VideoStats stats = RenderVideo(run, v, out);
+    std::cerr << fmt::format(
+        "wrote {} ({} frames, {}x{}; rendered {:.1f} frames/s, {:.1f} s in all)\n", out,
+        stats.frames, v.width, v.height, stats.render_fps(), stats.total_s);
+    if (o->json) {
+      std::cout << nlohmann::json{{"path", out},
+                                  {"frames", stats.frames},
+                                  {"fps", stats.fps},
+                                  {"width", v.width},
+                                  {"height", v.height},
+                                  {"render_fps", stats.render_fps()},
+                                  {"total_s", stats.total_s}}
+                       .dump(2)
+                << "\n";
+    }
+    status = 0;
+  });
+}
+
+}  // namespace evogait::cli

@@ -1,0 +1,455 @@
+// The HTML report (issue #5): a run's data (run.json), the best individual walked again and
+// turned into body poses and geoms for the three.js viewer in web/, all in one HTML page.
+#include "evogait/report.hpp"
+
+#include <fmt/format.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "evogait/fitness.hpp"
+#include "evogait/gait.hpp"
+#include "evogait/version.hpp"
+#include "report_internal.hpp"
+
+namespace evogait {
+namespace {
+
+// Four decimals (0.1 mm, 0.1 mrad) are far below what a replay shows and keep the page small.
+double Round(double x, double scale = 1e4) {
+  return std::isfinite(x) ? std::round(x * scale) / scale : 0.0;
+}
+
+nlohmann::json GenerationToJson(const GenerationReport& r) {
+  return {{"generation", r.generation},
+          {"evaluations", r.evaluations},
+          {"best_fitness", r.best_fitness},
+          {"best_speed_mps", r.best_speed},
+          {"generation_best", r.generation_best},
+          {"generation_mean", r.generation_mean},
+          {"generation_sd", r.generation_sd},
+          {"wall_s", r.wall_s},
+          {"evaluations_per_s", r.evaluations_per_s},
+          {"stats", r.stats}};
+}
+
+template <typename T>
+T Get(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw std::invalid_argument(fmt::format("{}: missing key '{}'", where, key));
+  }
+  try {
+    return j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw std::invalid_argument(
+        fmt::format("{}: key '{}' has the wrong type, got {}", where, key, j.at(key).dump()));
+  }
+}
+
+GenerationReport GenerationFromJson(const nlohmann::json& j, const std::string& where) {
+  GenerationReport r;
+  r.generation = Get<int64_t>(j, "generation", where);
+  r.evaluations = Get<int64_t>(j, "evaluations", where);
+  r.best_fitness = Get<double>(j, "best_fitness", where);
+  r.best_speed = Get<double>(j, "best_speed_mps", where);
+  r.generation_best = Get<double>(j, "generation_best", where);
+  r.generation_mean = Get<double>(j, "generation_mean", where);
+  r.generation_sd = Get<double>(j, "generation_sd", where);
+  r.wall_s = Get<double>(j, "wall_s", where);
+  r.evaluations_per_s = Get<double>(j, "evaluations_per_s", where);
+  if (j.contains("stats")) r.stats = Get<Stats>(j, "stats", where);
+  return r;
+}
+
+std::shared_ptr<const Robot> RebuildRobot(const ReportRun& run) {
+  if (!run.toml_text.empty()) return Robot::FromStrings(run.model_text, run.toml_text);
+  const nlohmann::json& c = run.config;
+  const std::string model = c.value("model", std::string());
+  if (!model.empty()) return Robot::FromModel(model);
+  return Robot::Load(c.value("robot", std::string("quadruped")));
+}
+
+const char* GeomTypeName(int type) {
+  switch (type) {
+    case mjGEOM_PLANE:
+      return "plane";
+    case mjGEOM_SPHERE:
+      return "sphere";
+    case mjGEOM_CAPSULE:
+      return "capsule";
+    case mjGEOM_ELLIPSOID:
+      return "ellipsoid";
+    case mjGEOM_CYLINDER:
+      return "cylinder";
+    case mjGEOM_BOX:
+      return "box";
+    case mjGEOM_MESH:
+      return "mesh";
+    default:
+      return nullptr;  // height fields are not drawn
+  }
+}
+
+double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
+
+}  // namespace
+
+namespace report_internal {
+
+void WriteAtomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::invalid_argument(fmt::format("cannot write '{}'", tmp));
+    out << content;
+    out.close();
+    if (!out) {
+      std::filesystem::remove(tmp);
+      throw std::invalid_argument(fmt::format("cannot write '{}'", tmp));
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw std::invalid_argument(fmt::format("cannot write '{}': {}", path, ec.message()));
+  }
+}
+
+}  // namespace report_internal
+
+ReportRun ReportRunFromResult(const LearnResult& result, const std::string& name) {
+  ReportRun run;
+  run.name = name;
+  run.config = result.config;
+  run.summary = result.Summary();
+  run.log = result.log;
+  run.parameter_names = result.parameter_names;
+  run.best_genome = result.best_genome;
+  run.best = {{"fitness", result.best.fitness},
+              {"flags", result.best.flags.ToJson()},
+              {"metrics", result.best.metrics.ToJson()}};
+  if (result.robot_model) {
+    run.model_text = result.robot_model->model_text();
+    run.toml_text = result.robot_model->toml_text();
+  }
+  return run;
+}
+
+nlohmann::json ReportRunToJson(const ReportRun& run) {
+  nlohmann::json log = nlohmann::json::array();
+  for (const GenerationReport& r : run.log) log.push_back(GenerationToJson(r));
+  return {{"format", "evogait-run"},
+          {"format_version", 1},
+          {"name", run.name},
+          {"config", run.config},
+          {"summary", run.summary},
+          {"parameter_names", run.parameter_names},
+          {"best_genome", run.best_genome},
+          {"best", run.best},
+          {"generations", log},
+          {"robot", {{"model_text", run.model_text}, {"toml_text", run.toml_text}}}};
+}
+
+ReportRun ReportRunFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object() || j.value("format", std::string()) != "evogait-run") {
+    throw std::invalid_argument(
+        fmt::format("{}: not an evogait run (no \"format\": \"evogait-run\")", where));
+  }
+  ReportRun run;
+  run.name = Get<std::string>(j, "name", where);
+  run.config = Get<nlohmann::json>(j, "config", where);
+  run.summary = Get<nlohmann::json>(j, "summary", where);
+  run.parameter_names = Get<std::vector<std::string>>(j, "parameter_names", where);
+  run.best_genome = Get<Genome>(j, "best_genome", where);
+  run.best = Get<nlohmann::json>(j, "best", where);
+  if (run.best_genome.size() != run.parameter_names.size()) {
+    throw std::invalid_argument(fmt::format("{}: best_genome has {} values for {} parameter_names",
+                                            where, run.best_genome.size(),
+                                            run.parameter_names.size()));
+  }
+  for (const nlohmann::json& g : Get<nlohmann::json>(j, "generations", where)) {
+    run.log.push_back(GenerationFromJson(g, where + ": generations"));
+  }
+  const nlohmann::json robot = Get<nlohmann::json>(j, "robot", where);
+  run.model_text = Get<std::string>(robot, "model_text", where + ": robot");
+  run.toml_text = Get<std::string>(robot, "toml_text", where + ": robot");
+  return run;
+}
+
+ReportRun LoadReportRun(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::path(dir) / "run.json";
+  if (!fs::is_directory(dir)) {
+    throw std::invalid_argument(
+        fmt::format("'{}' is not a folder (give learn's --out folder)", dir));
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw std::invalid_argument(
+        fmt::format("'{}' has no run.json: not an output folder of evogait learn", dir));
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(fmt::format("{}: not valid JSON: {}", file.string(), e.what()));
+  }
+  ReportRun run = ReportRunFromJson(j, file.string());
+  // The folder names the run in a report of several (run.json keeps learn's own --out text).
+  run.name = fs::path(dir).lexically_normal().filename().string();
+  if (run.name.empty() || run.name == ".") run.name = fs::absolute(dir).filename().string();
+  return run;
+}
+
+Replay ReplayBest(const ReportRun& run, const ReplaySettings& settings) {
+  const nlohmann::json& c = run.config;
+  const std::string where = "run '" + run.name + "'";
+  if (!c.contains("resolved")) throw std::invalid_argument(where + ": config has no 'resolved'");
+  const nlohmann::json& r = c["resolved"];
+  Replay out;
+  out.robot = RebuildRobot(run);
+  std::unique_ptr<Gait> gait = MakeGait(Get<std::string>(r, "gait", where + ": resolved"),
+                                        c.value("gait_settings", nlohmann::json::object()));
+  EpisodeSettings episode;
+  const nlohmann::json e = c.value("episode", nlohmann::json::object());
+  episode.control_dt = e.value("control_dt", episode.control_dt);
+  episode.settle = e.value("settle", episode.settle);
+  episode.stop_on_fall = e.value("stop_on_fall", episode.stop_on_fall) && settings.stop_on_fall;
+  episode.duration = r.value("episode_s", e.value("duration", episode.duration));
+  if (settings.seconds > 0) episode.duration = settings.seconds;
+  episode.record = true;
+  episode.record_dt = settings.frame_dt;
+  std::unique_ptr<GaitController> controller = gait->Controller(*out.robot, run.best_genome);
+  Episode ep(out.robot);
+  out.metrics = ep.Run(*controller, episode, {}, nullptr, &out.trajectory);
+  return out;
+}
+
+nlohmann::json ModelGeomsJson(const mjModel* m) {
+  nlohmann::json geoms = nlohmann::json::array();
+  nlohmann::json meshes = nlohmann::json::array();
+  std::vector<int> mesh_index(m->nmesh, -1);
+  for (int g = 0; g < m->ngeom; ++g) {
+    const char* type = GeomTypeName(m->geom_type[g]);
+    if (!type || m->geom_group[g] >= 3) continue;
+    const float* rgba = m->geom_rgba + 4 * g;
+    // A material's colour stands in for the default grey, as in MuJoCo's own renderer.
+    const int mat = m->geom_matid[g];
+    if (mat >= 0 && rgba[0] == 0.5f && rgba[1] == 0.5f && rgba[2] == 0.5f && rgba[3] == 1.0f) {
+      rgba = m->mat_rgba + 4 * mat;
+    }
+    if (rgba[3] <= 0) continue;
+    nlohmann::json geom = {
+        {"body", m->geom_bodyid[g]},
+        {"type", type},
+        {"size",
+         {Round(m->geom_size[3 * g]), Round(m->geom_size[3 * g + 1]),
+          Round(m->geom_size[3 * g + 2])}},
+        {"pos",
+         {Round(m->geom_pos[3 * g]), Round(m->geom_pos[3 * g + 1]), Round(m->geom_pos[3 * g + 2])}},
+        {"quat",
+         {Round(m->geom_quat[4 * g]), Round(m->geom_quat[4 * g + 1]),
+          Round(m->geom_quat[4 * g + 2]), Round(m->geom_quat[4 * g + 3])}},
+        {"rgba",
+         {Round(rgba[0], 1e3), Round(rgba[1], 1e3), Round(rgba[2], 1e3), Round(rgba[3], 1e3)}}};
+    const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+    if (name) geom["name"] = name;
+    if (m->geom_type[g] == mjGEOM_MESH) {
+      const int id = m->geom_dataid[g];
+      if (id < 0) continue;
+      if (mesh_index[id] < 0) {
+        nlohmann::json vert = nlohmann::json::array(), face = nlohmann::json::array();
+        for (int v = 0; v < 3 * m->mesh_vertnum[id]; ++v) {
+          vert.push_back(Round(m->mesh_vert[3 * m->mesh_vertadr[id] + v]));
+        }
+        for (int f = 0; f < 3 * m->mesh_facenum[id]; ++f) {
+          face.push_back(m->mesh_face[3 * m->mesh_faceadr[id] + f]);
+        }
+        mesh_index[id] = static_cast<int>(meshes.size());
+        meshes.push_back({{"vert", vert}, {"face", face}});
+      }
+      geom["mesh"] = mesh_index[id];
+    }
+    geoms.push_back(geom);
+  }
+  return {{"geoms", geoms}, {"meshes", meshes}};
+}
+
+nlohmann::json BodyPosesJson(const mjModel* m, const Trajectory& trajectory) {
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m), mj_deleteData);
+  if (!d) throw std::runtime_error("report: MuJoCo could not allocate mjData");
+  nlohmann::json bodies = nlohmann::json::array();
+  for (int b = 1; b < m->nbody; ++b) {
+    const char* name = mj_id2name(m, mjOBJ_BODY, b);
+    bodies.push_back(name ? std::string(name) : fmt::format("body{}", b));
+  }
+  nlohmann::json poses = nlohmann::json::array();
+  for (const std::vector<double>& qpos : trajectory.qpos) {
+    if (static_cast<int>(qpos.size()) != m->nq) {
+      throw std::invalid_argument(
+          fmt::format("report: a frame has {} qpos values, the model {}", qpos.size(), m->nq));
+    }
+    std::copy(qpos.begin(), qpos.end(), d->qpos);
+    mj_kinematics(m, d.get());
+    nlohmann::json frame = nlohmann::json::array();
+    for (int b = 1; b < m->nbody; ++b) {
+      for (int k = 0; k < 3; ++k) frame.push_back(Round(d->xpos[3 * b + k]));
+      for (int k = 0; k < 4; ++k) frame.push_back(Round(d->xquat[4 * b + k]));
+    }
+    poses.push_back(std::move(frame));
+  }
+  return {{"bodies", bodies}, {"poses", poses}};
+}
+
+nlohmann::json ReplaySeriesJson(const Robot& robot, const Trajectory& trajectory) {
+  const mjModel* m = robot.model();
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m), mj_deleteData);
+  if (!d) throw std::runtime_error("report: MuJoCo could not allocate mjData");
+  const int torso = robot.torso_body();
+  const size_t frames = trajectory.qpos.size();
+  std::vector<double> x(frames), z(frames), roll(frames), pitch(frames), yaw(frames);
+  double roll_prev = 0, yaw_prev = 0;
+  for (size_t f = 0; f < frames; ++f) {
+    std::copy(trajectory.qpos[f].begin(), trajectory.qpos[f].end(), d->qpos);
+    mj_kinematics(m, d.get());
+    x[f] = d->xpos[3 * torso];
+    z[f] = d->xpos[3 * torso + 2];
+    // The same angles as the episode's metrics (ZYX Euler of the torso), unwrapped over time.
+    const double* q = d->xquat + 4 * torso;
+    const double qw = q[0], qx = q[1], qy = q[2], qz = q[3];
+    const double r = std::atan2(2 * (qw * qx + qy * qz), 1 - 2 * (qx * qx + qy * qy));
+    const double p = std::asin(std::clamp(2 * (qw * qy - qz * qx), -1.0, 1.0));
+    const double yw = std::atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz));
+    roll[f] = f == 0 ? r : roll[f - 1] + Wrap(r - roll_prev);
+    yaw[f] = f == 0 ? yw : yaw[f - 1] + Wrap(yw - yaw_prev);
+    pitch[f] = p;  // asin: never wraps
+    roll_prev = r;
+    yaw_prev = yw;
+  }
+  auto rounded = [](const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double y : v) a.push_back(Round(y));
+    return a;
+  };
+  std::vector<double> forward(frames), speed(frames);
+  for (size_t f = 0; f < frames; ++f) forward[f] = x[f] - x[0];
+  for (size_t f = 0; f < frames; ++f) {
+    const size_t a = f > 0 ? f - 1 : f, b = f + 1 < frames ? f + 1 : f;
+    const double dt = trajectory.time.size() == frames ? trajectory.time[b] - trajectory.time[a]
+                                                       : (b - a) * trajectory.dt;
+    speed[f] = dt > 0 ? (x[b] - x[a]) / dt : 0.0;
+  }
+  nlohmann::json joints = nlohmann::json::object();
+  for (const ActuatedJoint& j : robot.joints()) {
+    std::vector<double> v(frames);
+    for (size_t f = 0; f < frames; ++f) v[f] = trajectory.qpos[f][j.qpos_adr];
+    joints[j.name] = rounded(v);
+  }
+  return {{"time", rounded(trajectory.time)},
+          {"forward", rounded(forward)},
+          {"speed", rounded(speed)},
+          {"height", rounded(z)},
+          {"roll", rounded(roll)},
+          {"pitch", rounded(pitch)},
+          {"yaw", rounded(yaw)},
+          {"joints", joints}};
+}
+
+nlohmann::json ReportData(const std::vector<ReportRun>& runs) {
+  nlohmann::json out_runs = nlohmann::json::array();
+  for (const ReportRun& run : runs) {
+    nlohmann::json log = {{"generation", nlohmann::json::array()},
+                          {"evaluations", nlohmann::json::array()},
+                          {"wall_s", nlohmann::json::array()},
+                          {"best", nlohmann::json::array()},
+                          {"generation_best", nlohmann::json::array()},
+                          {"mean", nlohmann::json::array()},
+                          {"sd", nlohmann::json::array()}};
+    for (const GenerationReport& r : run.log) {
+      log["generation"].push_back(r.generation);
+      log["evaluations"].push_back(r.evaluations);
+      log["wall_s"].push_back(Round(r.wall_s, 1e3));
+      log["best"].push_back(Round(r.best_fitness, 1e6));
+      log["generation_best"].push_back(Round(r.generation_best, 1e6));
+      log["mean"].push_back(Round(r.generation_mean, 1e6));
+      log["sd"].push_back(Round(r.generation_sd, 1e6));
+    }
+    nlohmann::json parameters = nlohmann::json::object();
+    for (size_t i = 0; i < run.best_genome.size() && i < run.parameter_names.size(); ++i) {
+      parameters[run.parameter_names[i]] = run.best_genome[i];
+    }
+    const Replay replay = ReplayBest(run);
+    const mjModel* m = replay.robot->model();
+    nlohmann::json r = ModelGeomsJson(m);
+    r.update(BodyPosesJson(m, replay.trajectory));
+    r["dt"] = replay.trajectory.dt;
+    r["torso"] = replay.robot->torso_body() - 1;  // index into "bodies"
+    r["series"] = ReplaySeriesJson(*replay.robot, replay.trajectory);
+    r["metrics"] = replay.metrics.ToJson();
+    out_runs.push_back({{"name", run.name},
+                        {"config", run.config},
+                        {"summary", run.summary},
+                        {"best", run.best},
+                        {"parameters", parameters},
+                        {"log", log},
+                        {"replay", r}});
+  }
+  // "sweep": the hook for a sweep's table (issue #7's sweeps fill it).
+  return {
+      {"generator", fmt::format("evogait {}", kVersion)}, {"runs", out_runs}, {"sweep", nullptr}};
+}
+
+std::string ReportHtml(const std::vector<ReportRun>& runs) {
+  if (runs.empty()) throw std::invalid_argument("report: no run given");
+  std::string data = ReportData(runs).dump();
+  // Inside <script> only "</" could end the element early; "<\/" is the same JSON string.
+  std::string safe;
+  safe.reserve(data.size());
+  for (size_t i = 0; i < data.size(); ++i) {
+    if (data[i] == '<' && i + 1 < data.size() && data[i + 1] == '/') {
+      safe += "<\\/";
+      ++i;
+    } else {
+      safe += data[i];
+    }
+  }
+  std::string title = "evogait report: ";
+  for (size_t i = 0; i < runs.size(); ++i) title += (i ? ", " : "") + runs[i].name;
+  std::string escaped_title;
+  for (char ch : title) {
+    if (ch == '<') {
+      escaped_title += "&lt;";
+    } else if (ch == '&') {
+      escaped_title += "&amp;";
+    } else {
+      escaped_title += ch;
+    }
+  }
+  std::string html;
+  const std::string_view bundle = ViewerBundle();
+  html.reserve(safe.size() + bundle.size() + 1024);
+  html += "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
+  html += "<title>" + escaped_title + "</title>\n</head>\n<body>\n";
+  html += "<div id=\"app\"></div>\n";
+  html += "<script type=\"application/json\" id=\"evogait-data\">";
+  html += safe;
+  html += "</script>\n<script>\n";
+  html += bundle;
+  html += "\n</script>\n</body>\n</html>\n";
+  return html;
+}
+
+void WriteReport(const std::vector<ReportRun>& runs, const std::string& path) {
+  report_internal::WriteAtomically(path, ReportHtml(runs));
+}
+
+}  // namespace evogait
