@@ -128,6 +128,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/fitness/fitness_test.cpp
     tests/eval/evaluator_test.cpp
     tests/eval/learn_test.cpp
+    tests/report/report_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt
@@ -136,6 +137,14 @@ if(EVOGAIT_BUILD_TESTS)
 
   # End-to-end tests of the program: exit codes, --help, --json shapes.
   add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:evogait_cli>)
+  # The report in headless Debian chromium (playwright-core); the screenshot stays in the build
+  # folder as the test's artifact.
+  add_test(NAME report_browser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/browser_test.sh $<TARGET_FILE:evogait_cli>
+                   ${EVOGAIT_NODE} ${CMAKE_BINARY_DIR}/test-artifacts/report)
+  add_test(NAME video
+           COMMAND ${EVOGAIT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/video_test.mjs
+                   $<TARGET_FILE:evogait_cli> ${CMAKE_BINARY_DIR}/test-work/video)
 endif()
 
 if(EVOGAIT_BUILD_BENCH)

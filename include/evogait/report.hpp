@@ -50,7 +50,7 @@ struct Replay {
 
 struct ReplaySettings {
   double seconds = 0;          // episode length; 0: the run's own
-  double frame_dt = 1.0 / 30;  // s between recorded frames
+  double frame_dt = 0.04;      // s between recorded frames (two 50 Hz control steps)
   bool stop_on_fall = true;    // false: keep going after a fall (a video of a fixed length)
 };
 

@@ -45,8 +45,9 @@ function extent(arrays) {
 // Returns {svg, xScale, setCursor(x)}.
 export function lineChart({ title, xLabel, yLabel, series, bands = [], width = 560, height = 260,
   cursor = false }) {
-  const m = { l: 58, r: 12, t: 26, b: 40 };
-  const svg = el('svg', { viewBox: `0 0 ${width} ${height}`, class: 'chart', role: 'img' });
+  const m = { l: 58, r: 12, t: 38, b: 40 };
+  const svg = el('svg', { viewBox: `0 0 ${width} ${height}`, class: 'chart', role: 'img',
+    style: `width: ${width}px` });
   el('title', {}, svg).textContent = title;
   const xs = extent(series.map((s) => s.x).concat(bands.map((b) => b.x)));
   const ys = extent(series.map((s) => s.y).concat(bands.map((b) => b.lo), bands.map((b) => b.hi)));
@@ -92,12 +93,13 @@ export function lineChart({ title, xLabel, yLabel, series, bands = [], width = 5
   const legend = el('g', { class: 'legend' }, svg);
   if (named.length > 1) {
     for (const s of named) {
-      if (s.band) el('rect', { x: lx, y: m.t + 4, width: 14, height: 8, fill: s.color, 'fill-opacity': 0.3 }, legend);
-      else el('line', { x1: lx, x2: lx + 14, y1: m.t + 8, y2: m.t + 8, stroke: s.color, 'stroke-width': 2,
+      if (s.band) el('rect', { x: lx, y: m.t - 16, width: 14, height: 8, fill: s.color, 'fill-opacity': 0.3 }, legend);
+      else el('line', { x1: lx, x2: lx + 14, y1: m.t - 12, y2: m.t - 12, stroke: s.color, 'stroke-width': 2,
         'stroke-dasharray': s.dash ?? '' }, legend);
-      const t = el('text', { x: lx + 18, y: m.t + 12 }, legend);
+      const t = el('text', { x: lx + 18, y: m.t - 8 }, legend);
       t.textContent = s.name;
       lx += 26 + 6.2 * s.name.length;
+      if (lx > width - 80) break;
     }
   }
   let cursorLine = null;

@@ -11,7 +11,7 @@ table.kv td, table.kv th, table.sweep td, table.sweep th { border: 1px solid #d5
 table.kv th { background: #eef2f6; font-weight: 600; }
 pre { background: #f0f3f6; padding: 8px; font-size: 12px; overflow: auto; max-height: 320px; }
 .charts { display: flex; flex-wrap: wrap; gap: 10px; }
-svg.chart { width: 560px; max-width: 100%; background: #fff; border: 1px solid #d5dbe2; }
+svg.chart { max-width: 100%; background: #fff; border: 1px solid #d5dbe2; }
 svg.chart text { font-size: 11px; fill: #334; }
 svg.chart .chart-title { font-size: 13px; font-weight: 600; }
 svg.chart .grid { stroke: #e4e8ee; }

@@ -1,0 +1,191 @@
+#include "evogait/report.hpp"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "../test_util.hpp"
+
+namespace evogait {
+namespace {
+
+using test::ErrorOf;
+
+// A free torso rotated by its qpos, a child on a hinge 0.5 m along the torso's x axis, geoms of
+// several kinds (one hidden in group 3, one fully transparent).
+constexpr const char* kMjcf = R"(
+<mujoco>
+  <worldbody>
+    <geom name="floor" type="plane" size="0 0 1" rgba="0.2 0.3 0.4 1"/>
+    <body name="torso" pos="0 0 1">
+      <freejoint/>
+      <geom name="box" type="box" size="0.1 0.2 0.3" pos="0.01 0 0" rgba="1 0 0 1"/>
+      <geom name="hidden" type="sphere" size="0.05" group="3"/>
+      <geom name="clear" type="sphere" size="0.05" rgba="1 1 1 0"/>
+      <body name="arm" pos="0.5 0 0">
+        <joint name="hinge" type="hinge" axis="0 0 1"/>
+        <geom name="rod" type="capsule" size="0.02 0.1" rgba="0 1 0 0.5"/>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>)";
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+
+std::unique_ptr<mjModel, ModelDeleter> LoadInline() {
+  std::unique_ptr<mjVFS> vfs(new mjVFS);
+  mj_defaultVFS(vfs.get());
+  const std::string text = kMjcf;
+  mj_makeEmptyFileVFS(vfs.get(), "m.xml", static_cast<int>(text.size()));
+  const int f = mj_findFileVFS(vfs.get(), "m.xml");
+  std::memcpy(vfs->filedata[f], text.data(), text.size());
+  char error[500] = "";
+  mjModel* m = mj_loadXML("m.xml", vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  EXPECT_NE(m, nullptr) << error;
+  return std::unique_ptr<mjModel, ModelDeleter>(m);
+}
+
+TEST(ReportTest, BodyPosesComeFromKinematicsOfEachFrame) {
+  auto m = LoadInline();
+  ASSERT_TRUE(m);
+  ASSERT_EQ(m->nq, 8);  // free joint 7 + hinge 1
+  Trajectory t;
+  t.dt = 0.1;
+  t.time = {0, 0.1};
+  // Frame 0: torso at (1, 2, 3), identity. Frame 1: turned 90 degrees about z.
+  const double c = std::sqrt(0.5);
+  t.qpos = {{1, 2, 3, 1, 0, 0, 0, 0}, {1, 2, 3, c, 0, 0, c, 0}};
+  const nlohmann::json j = BodyPosesJson(m.get(), t);
+  EXPECT_EQ(j["bodies"], nlohmann::json({"torso", "arm"}));
+  ASSERT_EQ(j["poses"].size(), 2u);
+  const nlohmann::json& f0 = j["poses"][0];
+  const nlohmann::json& f1 = j["poses"][1];
+  ASSERT_EQ(f0.size(), 14u);
+  EXPECT_DOUBLE_EQ(f0[0].get<double>(), 1);
+  EXPECT_DOUBLE_EQ(f0[1].get<double>(), 2);
+  EXPECT_DOUBLE_EQ(f0[2].get<double>(), 3);
+  EXPECT_DOUBLE_EQ(f0[7].get<double>(), 1.5);  // the arm, 0.5 m along x
+  EXPECT_DOUBLE_EQ(f0[8].get<double>(), 2);
+  // Turned: the arm is now 0.5 m along y, and carries the torso's orientation.
+  EXPECT_NEAR(f1[7].get<double>(), 1, 1e-4);
+  EXPECT_NEAR(f1[8].get<double>(), 2.5, 1e-4);
+  EXPECT_NEAR(f1[10].get<double>(), c, 1e-4);
+  EXPECT_NEAR(f1[13].get<double>(), c, 1e-4);
+  t.qpos[1].pop_back();
+  EXPECT_EQ(ErrorOf([&] { BodyPosesJson(m.get(), t); }),
+            "report: a frame has 7 qpos values, the model 8");
+}
+
+TEST(ReportTest, GeomsJsonHasVisibleGeomsInBodyFrames) {
+  auto m = LoadInline();
+  ASSERT_TRUE(m);
+  const nlohmann::json j = ModelGeomsJson(m.get());
+  const nlohmann::json& g = j["geoms"];
+  ASSERT_EQ(g.size(), 3u);  // floor, box, rod: the group-3 and transparent spheres are hidden
+  EXPECT_EQ(g[0]["type"], "plane");
+  EXPECT_EQ(g[0]["body"], 0);
+  EXPECT_EQ(g[1]["name"], "box");
+  EXPECT_EQ(g[1]["type"], "box");
+  EXPECT_EQ(g[1]["body"], 1);
+  EXPECT_EQ(g[1]["size"], nlohmann::json({0.1, 0.2, 0.3}));
+  EXPECT_EQ(g[1]["pos"], nlohmann::json({0.01, 0, 0}));
+  EXPECT_EQ(g[1]["quat"], nlohmann::json({1, 0, 0, 0}));
+  EXPECT_EQ(g[1]["rgba"], nlohmann::json({1, 0, 0, 1}));
+  EXPECT_EQ(g[2]["type"], "capsule");
+  EXPECT_EQ(g[2]["body"], 2);
+  EXPECT_EQ(g[2]["size"][0], 0.02);
+  EXPECT_EQ(g[2]["size"][1], 0.1);
+  EXPECT_EQ(g[2]["rgba"][3], 0.5);
+  EXPECT_TRUE(j["meshes"].empty());
+}
+
+LearnConfig Tiny() {
+  LearnConfig c;
+  c.robot = "quadruped";
+  c.budget = 12;
+  c.workers = 1;
+  c.seed = 3;
+  c.Set("episode.duration=0.6");
+  c.Set("episode.settle=0.2");
+  return c;
+}
+
+TEST(ReportTest, RunJsonRoundTripsAndTheReplayIsTheScoredEpisode) {
+  const LearnConfig config = Tiny();
+  const LearnResult result = Learn(config);
+  const std::string dir = ::testing::TempDir() + "/report_test_run";
+  std::filesystem::remove_all(dir);
+  WriteLearnOutputs(result, config, dir);
+  const ReportRun run = LoadReportRun(dir);
+  EXPECT_EQ(run.name, "report_test_run");
+  EXPECT_EQ(run.best_genome, result.best_genome);
+  EXPECT_EQ(run.parameter_names, result.parameter_names);
+  ASSERT_EQ(run.log.size(), result.log.size());
+  EXPECT_EQ(run.log.back().evaluations, result.log.back().evaluations);
+  EXPECT_EQ(run.log.back().wall_s, result.log.back().wall_s);
+  EXPECT_EQ(run.summary, result.Summary());
+  EXPECT_FALSE(run.toml_text.empty());
+
+  // Default fitness, nominal physics: walking the best genome again gives its very metrics.
+  const Replay replay = ReplayBest(run);
+  EXPECT_EQ(replay.metrics.torso_forward, result.best.metrics.torso_forward);
+  EXPECT_EQ(replay.metrics.theta, result.best.metrics.theta);
+  ASSERT_GE(replay.trajectory.qpos.size(), 15u);  // 0.6 s at 0.04 s a frame
+  const nlohmann::json series = ReplaySeriesJson(*replay.robot, replay.trajectory);
+  const size_t frames = replay.trajectory.qpos.size();
+  for (const char* k : {"time", "forward", "speed", "height", "roll", "pitch", "yaw"}) {
+    EXPECT_EQ(series[k].size(), frames) << k;
+  }
+  EXPECT_EQ(series["forward"][0], 0);
+  EXPECT_EQ(series["joints"].size(), replay.robot->joints().size());
+  EXPECT_NEAR(series["forward"].back().get<double>(), result.best.metrics.torso_forward, 0.01);
+
+  std::filesystem::remove(dir + "/run.json");
+  EXPECT_EQ(ErrorOf([&] { LoadReportRun(dir); }),
+            "'" + dir + "' has no run.json: not an output folder of evogait learn");
+  EXPECT_EQ(ErrorOf([&] { LoadReportRun(dir + "/nope"); }),
+            "'" + dir + "/nope' is not a folder (give learn's --out folder)");
+  nlohmann::json j = ReportRunToJson(run);
+  j.erase("best_genome");
+  EXPECT_EQ(ErrorOf([&] { ReportRunFromJson(j, "x.json"); }), "x.json: missing key 'best_genome'");
+  EXPECT_EQ(ErrorOf([&] { ReportRunFromJson(nlohmann::json::object(), "x.json"); }),
+            "x.json: not an evogait run (no \"format\": \"evogait-run\")");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReportTest, HtmlIsSelfContained) {
+  const LearnConfig config = Tiny();
+  const LearnResult result = Learn(config);
+  ReportRun run = ReportRunFromResult(result, "run </script> <b>");
+  const std::string html = ReportHtml({run, run});
+  // Nothing to fetch: no src= or href= attribute, no <link>, no module imports.
+  EXPECT_FALSE(std::regex_search(html, std::regex(R"((src|href)\s*=\s*["']?\s*[a-z]+:)",
+                                                  std::regex::icase)));
+  EXPECT_FALSE(std::regex_search(html, std::regex(R"(<script[^>]*\ssrc\s*=)")));
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  // The viewer is inlined whole, and the data ends only where it should ("</" escaped).
+  EXPECT_NE(html.find(std::string(ViewerBundle())), std::string::npos);
+  EXPECT_GT(ViewerBundle().size(), 100000u);  // three.js is in it
+  const std::string open = "<script type=\"application/json\" id=\"evogait-data\">";
+  const size_t a = html.find(open) + open.size();
+  const size_t b = html.find("</script>", a);
+  const nlohmann::json data = nlohmann::json::parse(html.substr(a, b - a));
+  ASSERT_EQ(data["runs"].size(), 2u);
+  EXPECT_EQ(data["runs"][0]["name"], "run </script> <b>");
+  EXPECT_EQ(data["runs"][0]["log"]["best"].size(), result.log.size());
+  EXPECT_EQ(data["runs"][0]["replay"]["poses"].size(),
+            data["runs"][0]["replay"]["series"]["time"].size());
+  EXPECT_NE(html.find("<title>evogait report: run &lt;/script> &lt;b>, run"), std::string::npos);
+  EXPECT_EQ(ErrorOf([] { ReportHtml({}); }), "report: no run given");
+}
+
+}  // namespace
+}  // namespace evogait
