@@ -40,7 +40,7 @@ check learn-tiny 0 "$bin" learn --budget 12 --set episode.duration=0.5 --out "$o
 for key in best_fitness best_speed_mps fell non_foot_contact evaluations wall_s stop_reason; do
   grep -q "\"$key\"" /tmp/evogait_cli_out.$$ || { echo "FAIL learn --json lacks $key"; fail=1; }
 done
-for f in best.json gait_cycle.csv generations.csv; do
+for f in best.json gait_cycle.csv generations.csv run.json report.html; do
   [ -s "$out/run/$f" ] || { echo "FAIL learn did not write $f"; fail=1; }
 done
 # --config: the file's settings, with the options given on the command line over them.
@@ -49,6 +49,22 @@ check learn-config 0 "$bin" learn --config "$out/c.toml" --seed 4 --out "$out/ru
 grep -q '"evaluations": 12' /tmp/evogait_cli_out.$$ || { echo "FAIL --config budget"; fail=1; }
 grep -q '"seed": 4' "$out/run2/best.json" || { echo "FAIL --seed over --config"; fail=1; }
 check learn-bad-budget 2 "$bin" learn --budget 0 --out "$out/run3"
+# report and video: bad input is one line and exit 2, nothing written.
+check report-help 0 "$bin" report --help
+check video-help 0 "$bin" video --help
+check report-run 0 "$bin" report "$out/run" "$out/run2" -o "$out/r.html" --json
+grep -q '"runs": 2' /tmp/evogait_cli_out.$$ || { echo "FAIL report --json runs"; fail=1; }
+check report-not-a-run 2 "$bin" report "$out" -o "$out/x.html"
+grep -qx "evogait: '$out' has no run.json: not an output folder of evogait learn" /tmp/evogait_cli_err.$$ ||
+  { echo "FAIL report-not-a-run message"; cat /tmp/evogait_cli_err.$$; fail=1; }
+check report-missing 2 "$bin" report "$out/nope" -o "$out/x.html"
+[ -e "$out/x.html" ] && { echo "FAIL bad report input left x.html behind"; fail=1; }
+check video-bad-size 2 "$bin" video "$out/run" --size big -o "$out/x.mp4"
+grep -qx "evogait: --size: expected WxH (e.g. 640x480), got 'big'" /tmp/evogait_cli_err.$$ ||
+  { echo "FAIL video-bad-size message"; cat /tmp/evogait_cli_err.$$; fail=1; }
+check video-bad-seconds 2 "$bin" video "$out/run" --seconds -1 -o "$out/x.mp4"
+check learn-video-no-ffmpeg 2 env PATH=/nonexistent "$bin" learn --video --budget 12 --out "$out/run4"
+[ -e "$out/run4" ] && { echo "FAIL learn --video without ffmpeg left $out/run4 behind"; fail=1; }
 rm -rf "$out"
 rm -f /tmp/evogait_cli_out.$$ /tmp/evogait_cli_err.$$
 exit $fail

@@ -14,7 +14,13 @@ rmSync(work, { recursive: true, force: true });
 mkdirSync(work, { recursive: true });
 const run = resolve(work, 'run');
 execFileSync(bin, ['learn', '--budget', '12', '--workers', '1', '--set', 'episode.duration=0.5',
-  '--out', run], { stdio: ['ignore', 'ignore', 'inherit'] });
+  '--out', run, '--video'], { stdio: ['ignore', 'ignore', 'inherit'] });
+// learn --video: best.mp4 in --out, as long as the episode (0.5 s at 25 frames/s).
+const learned = JSON.parse(execFileSync('ffprobe', ['-v', 'error', '-count_frames', '-show_entries',
+  'stream=codec_name,width,height,nb_read_frames', '-of', 'json', resolve(run, 'best.mp4')],
+{ encoding: 'utf8' })).streams[0];
+check(learned.codec_name === 'h264' && learned.width === 640 && Number(learned.nb_read_frames) === 13,
+  `learn --video: ${learned.codec_name} ${learned.width}x${learned.height}, ${learned.nb_read_frames} frames`);
 
 // MP4: 1.2 s at 25 frames/s = 30 frames of 320x240 H.264.
 const mp4 = resolve(work, 'best.mp4');
