@@ -49,9 +49,9 @@ struct Replay {
 };
 
 struct ReplaySettings {
-  double seconds = 0;          // episode length; 0: the run's own
-  double frame_dt = 0.04;      // s between recorded frames (two 50 Hz control steps)
-  bool stop_on_fall = true;    // false: keep going after a fall (a video of a fixed length)
+  double seconds = 0;        // episode length; 0: the run's own
+  double frame_dt = 0.04;    // s between recorded frames (two 50 Hz control steps)
+  bool stop_on_fall = true;  // false: keep going after a fall (a video of a fixed length)
 };
 
 // Rebuilds the run's robot and gait and walks its best genome once on nominal physics (no

@@ -167,8 +167,8 @@ TEST(ReportTest, HtmlIsSelfContained) {
   ReportRun run = ReportRunFromResult(result, "run </script> <b>");
   const std::string html = ReportHtml({run, run});
   // Nothing to fetch: no src= or href= attribute, no <link>, no module imports.
-  EXPECT_FALSE(std::regex_search(html, std::regex(R"((src|href)\s*=\s*["']?\s*[a-z]+:)",
-                                                  std::regex::icase)));
+  EXPECT_FALSE(std::regex_search(
+      html, std::regex(R"((src|href)\s*=\s*["']?\s*[a-z]+:)", std::regex::icase)));
   EXPECT_FALSE(std::regex_search(html, std::regex(R"(<script[^>]*\ssrc\s*=)")));
   EXPECT_EQ(html.find("<link"), std::string::npos);
   // The viewer is inlined whole, and the data ends only where it should ("</" escaped).
