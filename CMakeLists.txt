@@ -28,8 +28,24 @@ find_package(fmt REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(SQLite3 REQUIRED)
+# Offscreen rendering for `evogait video` (EGL surfaceless, no X server).
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+# The report viewer (web/) is bundled with npm at build time and compiled into the library.
+find_program(EVOGAIT_NPM npm REQUIRED)
+find_program(EVOGAIT_NODE node REQUIRED)
 
 configure_file(include/evogait/version.hpp.in ${CMAKE_BINARY_DIR}/generated/evogait/version.hpp @ONLY)
+
+set(EVOGAIT_VIEWER_JS ${CMAKE_BINARY_DIR}/web/viewer.js)
+set(EVOGAIT_VIEWER_CPP ${CMAKE_BINARY_DIR}/generated/viewer_bundle.cpp)
+file(GLOB EVOGAIT_VIEWER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/src/*.js)
+add_custom_command(
+  OUTPUT ${EVOGAIT_VIEWER_JS} ${EVOGAIT_VIEWER_CPP}
+  COMMAND ${EVOGAIT_NPM} run --silent build -- ${EVOGAIT_VIEWER_JS} ${EVOGAIT_VIEWER_CPP}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/web
+  DEPENDS ${EVOGAIT_VIEWER_SOURCES} web/build.mjs web/package.json web/package-lock.json
+  COMMENT "Bundling the report viewer (web/) into viewer_bundle.cpp"
+  VERBATIM)
 
 # The library: every part of evogait except the command-line front end.
 add_library(evogait
@@ -55,10 +71,14 @@ add_library(evogait
   src/eval/evaluator.cpp
   src/eval/learn.cpp
   src/store/store.cpp
+  src/report/report.cpp
+  src/report/video.cpp
+  ${EVOGAIT_VIEWER_CPP}
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
-                      PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus SQLite::SQLite3)
+                      PRIVATE Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus SQLite::SQLite3
+                              OpenGL::EGL)
 # Built-in robots are found under the source tree's robots/ unless EVOGAIT_DATA points
 # elsewhere.
 target_compile_definitions(evogait PRIVATE EVOGAIT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -81,6 +101,8 @@ add_executable(evogait_cli
   src/cli/export_cmd.cpp
   src/cli/replay_cmd.cpp
   src/cli/recorded_run.cpp
+  src/cli/report_cmd.cpp
+  src/cli/video_cmd.cpp
   src/cli/bench_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)
@@ -117,6 +139,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/eval/evaluator_test.cpp
     tests/eval/learn_test.cpp
     tests/store/store_test.cpp
+    tests/report/report_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt
@@ -128,6 +151,14 @@ if(EVOGAIT_BUILD_TESTS)
   # The run database: kill -9 and resume, concurrent writers, runs/show/export/replay, bad input.
   add_test(NAME cli_resume
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/resume_test.sh $<TARGET_FILE:evogait_cli>)
+  # The report in headless Debian chromium (playwright-core); the screenshot stays in the build
+  # folder as the test's artifact.
+  add_test(NAME report_browser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/browser_test.sh $<TARGET_FILE:evogait_cli>
+                   ${EVOGAIT_NODE} ${CMAKE_BINARY_DIR}/test-artifacts/report)
+  add_test(NAME video
+           COMMAND ${EVOGAIT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/video_test.mjs
+                   $<TARGET_FILE:evogait_cli> ${CMAKE_BINARY_DIR}/test-work/video)
 endif()
 
 if(EVOGAIT_BUILD_BENCH)

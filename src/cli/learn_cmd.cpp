@@ -18,6 +18,7 @@
 #include "evogait/gait.hpp"
 #include "evogait/learn.hpp"
 #include "evogait/registry.hpp"
+#include "evogait/report.hpp"
 #include "evogait/robot.hpp"
 #include "evogait/store.hpp"
 #include "recorded_run.hpp"
@@ -34,6 +35,7 @@ void AddLearn(CLI::App& app, int& status) {
     std::string name, init_from;
     bool no_db = false;
     bool json = false;
+    bool video = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -81,6 +83,8 @@ void AddLearn(CLI::App& app, int& status) {
                   "mean, the GA's first individual; its robot and gait unless given");
   cmd->add_flag("--json", o->json,
                 "Print one JSON object at the end (with \"run_id\"); progress goes to stderr");
+  cmd->add_flag("--video", o->video,
+                "Also render the best individual into best.mp4 in --out (needs ffmpeg and EGL)");
   cmd->callback([o, cmd, &status] {
     // The file first, then the options actually given on the command line over it.
     evogait::LearnConfig config;
@@ -126,9 +130,11 @@ void AddLearn(CLI::App& app, int& status) {
       std::cerr << fmt::format("starting from run {}'s best (individual {}, fitness {:.4f})\n", id,
                                best.id, best.fitness);
     }
+    // Refuse a video that cannot be made before learning, not after.
+    if (o->video) CheckVideoAvailable();
     const RecordedRun run =
         RunRecorded(config, store.get(), o->no_db ? "" : o->db, o->name, 0, nullptr);
-    status = ReportRun(run, config, o->out, o->json);
+    status = WriteRunOutputs(run, config, o->out, o->json, o->video);
   });
 }
 

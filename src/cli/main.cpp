@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   evogait::cli::AddShow(app, status);
   evogait::cli::AddExport(app, status);
   evogait::cli::AddReplay(app, status);
+  evogait::cli::AddReport(app, status);
+  evogait::cli::AddVideo(app, status);
   CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);

@@ -1,5 +1,7 @@
 #include "recorded_run.hpp"
 
+#include "evogait/report.hpp"
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -139,8 +141,8 @@ RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::s
   return run;
 }
 
-int ReportRun(const RecordedRun& run, const LearnConfig& config, const std::string& out,
-              bool json) {
+int WriteRunOutputs(const RecordedRun& run, const LearnConfig& config, const std::string& out,
+                    bool json, bool video) {
   const LearnResult& result = run.result;
   WriteLearnOutputs(result, config, out);
   nlohmann::json summary = result.Summary();
@@ -148,7 +150,7 @@ int ReportRun(const RecordedRun& run, const LearnConfig& config, const std::stri
   std::cerr << fmt::format(
       "best fitness {:.4f}, {:.3f} m/s, fell: {}, non-foot contact {:.1f} %; "
       "{} evaluations in {:.1f} s ({}); wrote {}/best.json, "
-      "gait_cycle.csv, generations.csv\n",
+      "gait_cycle.csv, generations.csv, run.json\n",
       result.best.fitness, result.best.metrics.mean_speed, result.best.metrics.fell ? "yes" : "no",
       100 * result.best.metrics.non_foot_contact, result.evaluations, result.wall_s,
       summary["stop_reason"].get<std::string>(), out);
@@ -156,6 +158,19 @@ int ReportRun(const RecordedRun& run, const LearnConfig& config, const std::stri
     std::cerr << fmt::format(
         "recorded as run {} ({:.3f} s of writing, {:.2f} % of the wall time)\n", run.run_id,
         run.record_s, result.wall_s > 0 ? 100 * run.record_s / result.wall_s : 0.0);
+  }
+  // The report (and the video) from the finished run: the files above stay when they fail.
+  const std::filesystem::path dir(out);
+  const evogait::ReportRun report_run =
+      ReportRunFromResult(result, dir.lexically_normal().filename().string());
+  const std::string report = (dir / "report.html").string();
+  WriteReport({report_run}, report);
+  std::cerr << "report: " << report << "\n";
+  if (video) {
+    const std::string path = (dir / "best.mp4").string();
+    const VideoStats v = RenderVideo(report_run, {}, path);
+    std::cerr << fmt::format("video: {} ({} frames, {:.1f} rendered frames/s)\n", path, v.frames,
+                             v.render_fps());
   }
   const bool interrupted = summary["stop_reason"] == "Interrupted";
   if (interrupted && run.run_id != 0) {

@@ -35,9 +35,11 @@ struct RecordedRun {
 RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& create_db,
                         const std::string& name, int64_t run_id, const LearnCheckpoint* resume);
 
-// The final lines on stderr, the outputs in `out`, and with `json` the summary (with
+// The final lines on stderr, the outputs in `out` (best.json, gait_cycle.csv, generations.csv,
+// run.json, report.html and with `video` best.mp4), and with `json` the summary (with
 // "run_id" when recorded) on stdout. Returns the exit status (130 when interrupted).
-int ReportRun(const RecordedRun& run, const LearnConfig& config, const std::string& out, bool json);
+int WriteRunOutputs(const RecordedRun& run, const LearnConfig& config, const std::string& out,
+                    bool json, bool video = false);
 
 // Refuses an unusable output folder before spending a minute learning.
 void CheckOutFolder(const std::string& out);

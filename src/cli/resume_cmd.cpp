@@ -60,7 +60,7 @@ void AddResume(CLI::App& app, int& status) {
     std::cerr << fmt::format("resuming run {} after generation {} ({} evaluations)\n", id,
                              checkpoint.generation, checkpoint.loop.evaluations);
     const RecordedRun result = RunRecorded(config, &store, "", run.name, id, &checkpoint);
-    status = ReportRun(result, config, o->out, o->json);
+    status = WriteRunOutputs(result, config, o->out, o->json);
   });
 }
 

@@ -168,6 +168,7 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
   m.torso_forward = real("torso_forward");
   m.foot_forward = real("foot_forward");
   m.mean_speed = real("mean_speed");
+  m.trial_speed = real("trial_speed");
   m.lateral_drift = real("lateral_drift");
   m.heading_change = real("heading_change");
   m.roll_mean = real("roll_mean");
