@@ -55,6 +55,8 @@ add_library(evogait
   src/eval/evaluator.cpp
   src/eval/learn.cpp
   src/store/store.cpp
+  src/store/sweep.cpp
+  src/store/table.cpp
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
@@ -80,6 +82,8 @@ add_executable(evogait_cli
   src/cli/show_cmd.cpp
   src/cli/export_cmd.cpp
   src/cli/replay_cmd.cpp
+  src/cli/sweep_cmd.cpp
+  src/cli/table_cmd.cpp
   src/cli/recorded_run.cpp
   src/cli/bench_cmd.cpp
 )
@@ -116,6 +120,8 @@ if(EVOGAIT_BUILD_TESTS)
     tests/eval/evaluator_test.cpp
     tests/eval/learn_test.cpp
     tests/store/store_test.cpp
+    tests/store/sweep_test.cpp
+    tests/store/table_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt

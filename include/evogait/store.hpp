@@ -101,6 +101,8 @@ class RunStore {
   // The K-th best individual (1: the best; ties by id); throws naming the rank and the count.
   StoredIndividual IndividualByRank(int64_t run_id, int64_t rank) const;
   StoredIndividual IndividualById(int64_t run_id, int64_t id) const;
+  // The best individual of one generation (ties by id); none when the generation has none.
+  std::optional<StoredIndividual> BestOfGeneration(int64_t run_id, int64_t generation) const;
   // The checkpoint of the last complete generation (generation < 0) or of one generation;
   // generation 0 of the checkpoint means nothing was recorded yet.
   LearnCheckpoint Checkpoint(int64_t run_id, int64_t generation = -1) const;

@@ -13,6 +13,8 @@ void AddRuns(CLI::App& app, int& status);
 void AddShow(CLI::App& app, int& status);
 void AddExport(CLI::App& app, int& status);
 void AddReplay(CLI::App& app, int& status);
+void AddSweep(CLI::App& app, int& status);
+void AddTable(CLI::App& app, int& status);
 void AddBenchOptimizers(CLI::App& bench, int& status);
 void AddBenchThroughput(CLI::App& bench, int& status);
 

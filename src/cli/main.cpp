@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   evogait::cli::AddShow(app, status);
   evogait::cli::AddExport(app, status);
   evogait::cli::AddReplay(app, status);
+  evogait::cli::AddSweep(app, status);
+  evogait::cli::AddTable(app, status);
   CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);

@@ -77,7 +77,8 @@ void CheckOutFolder(const std::string& dir) {
 }
 
 RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& name,
-                        int64_t run_id, const LearnCheckpoint* resume) {
+                        int64_t run_id, const LearnCheckpoint* resume,
+                        std::optional<int64_t> sweep_id) {
   RecordedRun run;
   run.run_id = run_id;
   const bool tty = isatty(fileno(stderr));
@@ -111,6 +112,7 @@ RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::s
       s.parameter_names = r.parameter_names;
       s.model_text = r.robot_model->model_text();
       s.toml_text = r.robot_model->toml_text();
+      s.sweep_id = sweep_id;
       run.run_id = store->BeginRun(s);
       std::cerr << fmt::format("run {} in {}\n", run.run_id, store->path());
     };

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "evogait/learn.hpp"
@@ -28,9 +29,11 @@ struct RecordedRun {
 // Runs the loop. With a store: a new run is begun (run_id == 0, resume == nullptr) or the run
 // `run_id` continues from `resume`; every generation is recorded and the run finished with its
 // summary. Ctrl-C (SIGINT) or SIGTERM ends the run after the current generation with stop
-// reason "Interrupted" (status "interrupted", resumable).
+// reason "Interrupted" (status "interrupted", resumable). A new run begun with `sweep_id`
+// belongs to that sweep.
 RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& name,
-                        int64_t run_id, const LearnCheckpoint* resume);
+                        int64_t run_id, const LearnCheckpoint* resume,
+                        std::optional<int64_t> sweep_id = std::nullopt);
 
 // The final lines on stderr, the outputs in `out`, and with `json` the summary (with
 // "run_id" when recorded) on stdout. Returns the exit status (130 when interrupted).

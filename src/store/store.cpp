@@ -587,6 +587,19 @@ StoredIndividual RunStore::IndividualById(int64_t run_id, int64_t id) const {
   return ReadIndividual(q);
 }
 
+std::optional<StoredIndividual> RunStore::BestOfGeneration(int64_t run_id,
+                                                           int64_t generation) const {
+  CheckRun(run_id);
+  const std::string sql = fmt::format(
+      "SELECT {} FROM individuals WHERE run_id = ? AND generation = ? ORDER BY fitness DESC, id "
+      "LIMIT 1",
+      kIndividualColumns);
+  Statement q = Prepare(db_, *this, sql.c_str());
+  q.Bind(1, run_id).Bind(2, generation);
+  if (!q.Step()) return std::nullopt;
+  return ReadIndividual(q);
+}
+
 LearnCheckpoint RunStore::Checkpoint(int64_t run_id, int64_t generation) const {
   const StoredRun run = Load(run_id);
   LearnCheckpoint cp;
