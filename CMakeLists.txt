@@ -130,6 +130,7 @@ if(EVOGAIT_BUILD_TESTS)
 
   # End-to-end tests of the program: exit codes, --help, --json shapes.
   add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:evogait_cli>)
+  add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/sweep_test.sh $<TARGET_FILE:evogait_cli>)
 endif()
 
 if(EVOGAIT_BUILD_BENCH)

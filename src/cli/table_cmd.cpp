@@ -53,7 +53,8 @@ void AddTable(CLI::App& app, int& status) {
     const RunStore store(o->db, RunStore::Mode::kExisting);
     if (!o->sweep.empty()) {
       const int64_t sweep = RunStore::ParseRunId(o->sweep);
-      for (const nlohmann::json& id : store.Sweep(sweep).at("runs")) {
+      const nlohmann::json listed = store.Sweep(sweep);  // kept: the loop reads into it
+      for (const nlohmann::json& id : listed.at("runs")) {
         const int64_t run = id.get<int64_t>();
         if (std::find(ids.begin(), ids.end(), run) == ids.end()) ids.push_back(run);
       }

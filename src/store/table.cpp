@@ -225,7 +225,7 @@ std::string Seed002Table(const std::vector<Seed002Row>& rows, double target, Tab
   for (const Seed002Row& r : rows) {
     Cells c;
     if (csv) c = {std::to_string(r.run_id), std::to_string(r.seed)};
-    c.push_back(r.sigma0 ? Sigma(*r.sigma0) : none);
+    c.push_back(r.sigma0 ? (csv ? fmt::format("{}", *r.sigma0) : Sigma(*r.sigma0)) : none);
     c.push_back(r.lambda ? std::to_string(*r.lambda) : none);
     c.push_back(r.mu ? std::to_string(*r.mu) : none);
     if (csv) {

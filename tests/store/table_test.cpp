@@ -108,7 +108,7 @@ TEST(TableTest, Seed002RowsFollowAppendixF) {
   EXPECT_EQ(Seed002Table(rows, 2, TableFormat::kCsv),
             "run_id,seed,sigma0,lambda,mu,best_f,crawling,individuals,individuals_for_f_ge_2\n"
             "1,1,0.05,25,1,2.9,0,125,75\n"
-            "2,2,0.30,50,5,0.4,1,100,\n");
+            "2,2,0.3,50,5,0.4,1,100,\n");
   EXPECT_EQ(ErrorOf([&] { Seed002RowOf(store, 9, 2); }), "run 9 is not in " + path);
 }
 
