@@ -204,10 +204,11 @@ void AddSweep(CLI::App& app, int& status) {
         std::cerr << fmt::format("sweep {}: run {}/{} ({}): resuming run {} after generation {}\n",
                                  sweep_id, i + 1, runs.size(), label, r.run_id,
                                  checkpoint.generation);
-        done = RunRecorded(r.point->config, store.get(), stored.name, r.run_id, &checkpoint);
+        done = RunRecorded(r.point->config, store.get(), "", stored.name, r.run_id, &checkpoint);
       } else {
         std::cerr << fmt::format("sweep {}: run {}/{} ({})\n", sweep_id, i + 1, runs.size(), label);
-        done = RunRecorded(r.point->config, store.get(), name + " " + label, 0, nullptr, sweep_id);
+        done =
+            RunRecorded(r.point->config, store.get(), "", name + " " + label, 0, nullptr, sweep_id);
         r.run_id = done.run_id;
       }
       std::cerr << fmt::format("sweep {}: run {} best fitness {:.4f} after {} evaluations\n",
