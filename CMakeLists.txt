@@ -74,6 +74,8 @@ add_library(evogait
   src/report/report.cpp
   src/report/video.cpp
   ${EVOGAIT_VIEWER_CPP}
+  src/store/sweep.cpp
+  src/store/table.cpp
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
@@ -100,6 +102,8 @@ add_executable(evogait_cli
   src/cli/show_cmd.cpp
   src/cli/export_cmd.cpp
   src/cli/replay_cmd.cpp
+  src/cli/sweep_cmd.cpp
+  src/cli/table_cmd.cpp
   src/cli/recorded_run.cpp
   src/cli/report_cmd.cpp
   src/cli/video_cmd.cpp
@@ -140,6 +144,8 @@ if(EVOGAIT_BUILD_TESTS)
     tests/eval/learn_test.cpp
     tests/store/store_test.cpp
     tests/report/report_test.cpp
+    tests/store/sweep_test.cpp
+    tests/store/table_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt
@@ -148,6 +154,7 @@ if(EVOGAIT_BUILD_TESTS)
 
   # End-to-end tests of the program: exit codes, --help, --json shapes.
   add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:evogait_cli>)
+  add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/sweep_test.sh $<TARGET_FILE:evogait_cli>)
   # The run database: kill -9 and resume, concurrent writers, runs/show/export/replay, bad input.
   add_test(NAME cli_resume
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/resume_test.sh $<TARGET_FILE:evogait_cli>)

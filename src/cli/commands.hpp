@@ -15,6 +15,8 @@ void AddExport(CLI::App& app, int& status);
 void AddReplay(CLI::App& app, int& status);
 void AddReport(CLI::App& app, int& status);
 void AddVideo(CLI::App& app, int& status);
+void AddSweep(CLI::App& app, int& status);
+void AddTable(CLI::App& app, int& status);
 void AddBenchOptimizers(CLI::App& bench, int& status);
 void AddBenchThroughput(CLI::App& bench, int& status);
 

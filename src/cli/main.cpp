@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   evogait::cli::AddReplay(app, status);
   evogait::cli::AddReport(app, status);
   evogait::cli::AddVideo(app, status);
+  evogait::cli::AddSweep(app, status);
+  evogait::cli::AddTable(app, status);
   CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);

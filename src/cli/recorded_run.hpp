@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "evogait/learn.hpp"
@@ -31,9 +32,11 @@ struct RecordedRun {
 // summary. Ctrl-C (SIGINT) or SIGTERM ends the run after the current generation with stop
 // reason "Interrupted" (status "interrupted", resumable).
 // `create_db` (with store null): the database file to create once the run is resolved, so that
-// a run refused for a bad robot or gait leaves no new file behind.
+// a run refused for a bad robot or gait leaves no new file behind. A new run begun with
+// `sweep_id` belongs to that sweep.
 RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::string& create_db,
-                        const std::string& name, int64_t run_id, const LearnCheckpoint* resume);
+                        const std::string& name, int64_t run_id, const LearnCheckpoint* resume,
+                        std::optional<int64_t> sweep_id = std::nullopt);
 
 // The final lines on stderr, the outputs in `out` (best.json, gait_cycle.csv, generations.csv,
 // run.json, report.html and with `video` best.mp4), and with `json` the summary (with
