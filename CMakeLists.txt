@@ -44,15 +44,19 @@ add_library(evogait
   src/optim/micro_ais.cpp
   src/sim/robot.cpp
   src/sim/episode.cpp
+  src/sim/falls.cpp
   src/gait/gait.cpp
   src/gait/oscillator.cpp
   src/gait/cpg.cpp
   src/gait/fourier.cpp
   src/gait/locus.cpp
   src/gait/command_string.cpp
+  src/gait/keyframes.cpp
+  src/gait/recovery.cpp
   src/fitness/fitness.cpp
   src/eval/evaluator.cpp
   src/eval/learn.cpp
+  src/eval/getup_task.cpp
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
@@ -66,6 +70,7 @@ add_library(evogait_bench
   bench/functions.cpp
   bench/optimizers_bench.cpp
   bench/throughput.cpp
+  bench/getup_bench.cpp
 )
 target_include_directories(evogait_bench PUBLIC bench)
 target_link_libraries(evogait_bench PUBLIC evogait PRIVATE Eigen3::Eigen fmt::fmt mujoco::mujoco)
@@ -74,6 +79,7 @@ add_executable(evogait_cli
   src/cli/main.cpp
   src/cli/learn_cmd.cpp
   src/cli/bench_cmd.cpp
+  src/cli/bench_getup_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)
 target_link_libraries(evogait_cli PRIVATE evogait evogait_bench CLI11::CLI11 fmt::fmt)
@@ -98,11 +104,14 @@ if(EVOGAIT_BUILD_TESTS)
     tests/bench/optimizers_bench_test.cpp
     tests/sim/robot_test.cpp
     tests/sim/episode_test.cpp
+    tests/sim/falls_test.cpp
     tests/gait/oscillator_test.cpp
     tests/gait/cpg_test.cpp
     tests/gait/fourier_test.cpp
     tests/gait/locus_test.cpp
     tests/gait/command_string_test.cpp
+    tests/gait/keyframes_test.cpp
+    tests/gait/recovery_test.cpp
     tests/robots/robots_test.cpp
     tests/fitness/fitness_test.cpp
     tests/eval/evaluator_test.cpp

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "evogait/falls.hpp"
 #include "evogait/gait.hpp"
 #include "evogait/rng.hpp"
 #include "evogait/robot.hpp"
@@ -23,6 +25,13 @@ struct EpisodeSettings {
   double settle = 0.5;          // s holding the standing pose before the gait starts
   bool record = false;          // keep a trajectory (body poses, joint angles) for replay
   double record_dt = 1.0 / 30;  // s between recorded frames
+  // Where the episode starts: standing (kNone), or lying on the front, back, left or right side
+  // (the robot placed so, in its standing pose, on the floor, and settled there).
+  FallDirection start_lying = FallDirection::kNone;
+  // A push: this velocity (m/s, world frame) added to the torso's at push_time s after settling
+  // (an impulse; zero: none).
+  std::array<double, 3> push{};
+  double push_time = 0;
 };
 
 // Randomized physics for robust evaluation (seed 002, Algorithm 1). Each episode draws its own
@@ -64,6 +73,19 @@ struct Metrics {
   // Falls.
   bool fell = false;
   double time_to_fall = 0;  // s, = duration when it did not fall
+  // Which way it fell, from the torso accelerometer as the robot would tell (seed 001 3.2), at
+  // the moment the fall was detected; kNone when it did not fall.
+  FallDirection fall_direction = FallDirection::kNone;
+  // Standing (Robot::getup(): torso at stand_height_share of the standing height, tilt within
+  // upright_tilt): stood_up when the episode ends after at least getup().hold s of standing,
+  // time_to_stand when that stretch began (= duration when it did not).
+  bool stood_up = false;
+  double time_to_stand = 0;
+  double final_height_share = 0;  // torso height at the end / standing height
+  double final_uprightness = 0;   // cosine of the torso's tilt at the end
+  // Posture: min(1, torso height / standing height) x (1 + cos tilt) / 2, 1 standing, 0 on
+  // the floor upside down; at the end and the best at any sample.
+  double final_posture = 0, best_posture = 0;
   // Effort and wear (seed 003).
   double energy = 0;                   // J, sum |tau * qdot| dt over servos
   double cost_of_transport = 0;        // energy / (mass g distance), inf-safe (0 when no progress)

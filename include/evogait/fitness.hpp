@@ -81,6 +81,9 @@ class Fitness {
 //                       against a reference moving straight ahead at a set speed and height
 //   speed               mean forward speed of the torso, m/s
 //   cost-of-transport   forward progress per unit of energy: speed / (1 + cost of transport)
+//   getup               getting up (issue #6): posture (height share x (1 + cos tilt) / 2),
+//                       half at the end and half the best, plus 1 + the share of the episode
+//                       left when it stood up for good; realism off unless realism=true
 // Settings are the function's own keys plus the realism keys (crawl_share, min_clearance,
 // max_slip, max_limit_share, realism). Throws std::invalid_argument for an unknown name
 // (listing the valid ones) or a bad setting.

@@ -20,6 +20,7 @@ inline constexpr double kLearnSigma0 = 0.1;
 // Everything `evogait learn` needs, resolved from defaults, --config and the command line.
 struct LearnConfig {
   std::string robot = "quadruped";  // a built-in name or a robot.toml path
+  std::string task = "walk";        // walk, getup-front, getup-back, getup-side (getup_task.hpp)
   std::string model;                // --model FILE (MJCF or URDF) instead of a robot
   std::string gait;                 // empty: the robot's default
   std::string optimizer;            // empty: the robot's default
@@ -33,6 +34,7 @@ struct LearnConfig {
   nlohmann::json fitness_settings = nlohmann::json::object();
   EpisodeSettings episode;
   bool episode_duration_set = false;  // --set episode.duration given: the robot's default yields
+  bool episode_settle_set = false;    // --set episode.settle given: the task's default yields
 
   // Sized so that the default run takes about a minute on a 2-core machine.
   static constexpr int64_t kDefaultBudget = 1800;
@@ -42,8 +44,8 @@ struct LearnConfig {
   // they parse (numbers, true/false, [lists]) and as strings otherwise. Throws
   // std::invalid_argument naming the key.
   void Set(const std::string& assignment);
-  // Reads a TOML file with an optional [learn] table (robot, model, gait, optimizer, fitness,
-  // budget, time_limit, workers, seed) and [optimizer], [gait], [fitness], [episode] tables of
+  // Reads a TOML file with an optional [learn] table (robot, model, task, gait, optimizer,
+  // fitness, budget, time_limit, workers, seed) and [optimizer], [gait], [fitness], [episode] tables of
   // settings. Throws std::invalid_argument naming the file, the line and the key.
   void LoadToml(const std::string& path);
   // The resolved configuration as JSON (recorded with a run).
@@ -82,7 +84,7 @@ struct LearnResult {
 };
 
 // Runs the learning loop: ask, evaluate on the worker pool, tell, until the budget, the time
-// limit or the optimizer's own criteria stop it. `progress` is called after every generation.
+// limit or the optimizer's own criteria stop it. The config's task resolves first (WithTask). `progress` is called after every generation.
 LearnResult Learn(const LearnConfig& config,
                   const std::function<void(const GenerationReport&)>& progress = {});
 

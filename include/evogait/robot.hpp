@@ -40,6 +40,11 @@ struct FallLimits {
   double min_torso_height = 0;  // m
   double max_tilt = 1.0;        // rad, torso up axis from vertical
   double min_duration = 0.2;    // s
+  // The accelerometer classifier (FallClassifier): its low-pass time constant, and when a
+  // fallen robot counts as at rest (gyro norm under rest_speed for rest_time).
+  double filter = 0.1;      // s
+  double rest_speed = 0.5;  // rad/s
+  double rest_time = 0.3;   // s
 };
 
 // Which sensor axis points forward, left and up when the robot stands (issue #6 uses them to
@@ -47,6 +52,38 @@ struct FallLimits {
 struct ImuMounting {
   int forward_axis = 0, left_axis = 1, up_axis = 2;
   double forward_sign = 1, left_sign = 1, up_sign = 1;
+};
+
+// A keyframe motion (the gait `keyframes` plays it): joint targets at times. Each frame gives
+// the targets of `joints` and the time to reach them from the previous frame (the first: from
+// wherever the joints are when the motion starts); the joints not listed move to and hold the
+// standing pose.
+struct Keyframe {
+  double duration = 0;         // s
+  std::vector<double> angles;  // rad, one per GetupMotion::joints entry
+};
+struct GetupMotion {
+  std::string name;         // front, back, side
+  std::vector<int> joints;  // indices into Robot::joints()
+  std::vector<Keyframe> frames;
+  double stand_time = 0.5;  // s from the last frame into the standing pose
+  std::string then;         // a motion that follows this one (a side roll: "front")
+  std::string made;         // how it was made and measured
+};
+// [getup]: when a get-up succeeded (torso at least stand_height_share of the standing height,
+// tilt within upright_tilt, for hold seconds, within time_limit), and the robot's motions.
+struct GetupSettings {
+  double stand_height_share = 0.85;
+  double upright_tilt = 0.35;  // rad (20°)
+  double hold = 0.5;           // s
+  double time_limit = 10;      // s
+  std::vector<GetupMotion> motions;
+  const GetupMotion* Find(const std::string& name) const {
+    for (const GetupMotion& m : motions) {
+      if (m.name == name) return &m;
+    }
+    return nullptr;
+  }
 };
 
 struct RobotDefaults {
@@ -91,6 +128,9 @@ class Robot {
   double standing_height() const { return standing_height_; }
   const FallLimits& fall() const { return fall_; }
   const RobotDefaults& defaults() const { return defaults_; }
+  const GetupSettings& getup() const { return getup_; }
+  // The robot.toml this robot came from ("robot.toml" for FromStrings, the model for FromModel).
+  const std::string& source() const { return source_; }
   double total_mass() const { return total_mass_; }
   // The MJCF and robot.toml text as loaded (the run store keeps them, issue #4).
   const std::string& model_text() const { return model_text_; }
@@ -115,6 +155,8 @@ class Robot {
   double standing_height_ = 0;
   FallLimits fall_;
   RobotDefaults defaults_;
+  GetupSettings getup_;
+  std::string source_;
   double total_mass_ = 0;
   std::string model_text_, toml_text_;
 };

@@ -10,5 +10,6 @@ namespace evogait::cli {
 void AddLearn(CLI::App& app, int& status);
 void AddBenchOptimizers(CLI::App& bench, int& status);
 void AddBenchThroughput(CLI::App& bench, int& status);
+void AddBenchGetup(CLI::App& bench, int& status);
 
 }  // namespace evogait::cli

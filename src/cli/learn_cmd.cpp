@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "evogait/fitness.hpp"
 #include "evogait/gait.hpp"
+#include "evogait/getup_task.hpp"
 #include "evogait/learn.hpp"
 #include "evogait/registry.hpp"
 #include "evogait/robot.hpp"
@@ -39,6 +40,10 @@ void AddLearn(CLI::App& app, int& status) {
                   "Built-in robot (" +
                       fmt::format("{}", fmt::join(evogait::Robot::BuiltIn(), ", ")) +
                       ") or a path to a robot.toml")
+      ->capture_default_str();
+  cmd->add_option("--task", o->config.task,
+                  "What to learn: walk (a gait), getup-front, getup-back or getup-side (the "
+                  "robot's get-up motion from lying that way, gait keyframes, fitness getup)")
       ->capture_default_str();
   cmd->add_option("--model", o->config.model,
                   "An MJCF or URDF file with no robot.toml: torso, joints and feet are inferred");
@@ -74,6 +79,7 @@ void AddLearn(CLI::App& app, int& status) {
     auto given = [cmd](const char* name) { return cmd->count(name) > 0; };
     if (given("--robot")) config.robot = cli.robot;
     if (given("--model")) config.model = cli.model;
+    if (given("--task")) config.task = cli.task;
     if (given("--gait")) config.gait = cli.gait;
     if (given("--optimizer")) config.optimizer = cli.optimizer;
     if (given("--fitness")) config.fitness = cli.fitness;

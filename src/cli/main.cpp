@@ -28,10 +28,11 @@ int main(int argc, char** argv) {
   int status = 0;
 
   evogait::cli::AddLearn(app, status);
-  CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers");
+  CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers, throughput, getup");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);
   evogait::cli::AddBenchThroughput(*bench, status);
+  evogait::cli::AddBenchGetup(*bench, status);
 
   try {
     app.parse(argc, argv);

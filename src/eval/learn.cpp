@@ -11,6 +11,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "evogait/getup_task.hpp"
 #include "evogait/registry.hpp"
 #include "evogait/version.hpp"
 
@@ -137,6 +138,7 @@ void LearnConfig::Set(const std::string& assignment) {
   } else if (part == "episode") {
     SetEpisode(episode, name, value, "--set");
     if (name == "duration") episode_duration_set = true;
+    if (name == "settle") episode_settle_set = true;
   } else {
     throw std::invalid_argument(fmt::format(
         "--set: key '{}' must start with optimizer., gait., fitness. or episode. (for example "
@@ -172,6 +174,7 @@ void LearnConfig::LoadToml(const std::string& path) {
       for (auto e = v.begin(); e != v.end(); ++e) {
         SetEpisode(episode, e.key(), e.value(), path);
         if (e.key() == "duration") episode_duration_set = true;
+        if (e.key() == "settle") episode_settle_set = true;
       }
     } else if (section == "learn") {
       for (auto e = v.begin(); e != v.end(); ++e) {
@@ -195,6 +198,8 @@ void LearnConfig::LoadToml(const std::string& path) {
           robot = str();
         } else if (k == "model") {
           model = str();
+        } else if (k == "task") {
+          task = str();
         } else if (k == "gait") {
           gait = str();
         } else if (k == "optimizer") {
@@ -216,7 +221,7 @@ void LearnConfig::LoadToml(const std::string& path) {
         } else {
           throw std::invalid_argument(fmt::format(
               "{}: unknown key 'learn.{}'; valid: budget, fitness, gait, model, optimizer, robot, "
-              "seed, time_limit, workers",
+              "seed, task, time_limit, workers",
               path, k));
         }
       }
@@ -231,6 +236,7 @@ void LearnConfig::LoadToml(const std::string& path) {
 nlohmann::json LearnConfig::ToJson() const {
   return {{"robot", robot},
           {"model", model},
+          {"task", task},
           {"gait", gait},
           {"optimizer", optimizer},
           {"fitness", fitness},
@@ -245,13 +251,16 @@ nlohmann::json LearnConfig::ToJson() const {
            {{"duration", episode.duration},
             {"control_dt", episode.control_dt},
             {"settle", episode.settle},
-            {"stop_on_fall", episode.stop_on_fall}}}};
+            {"stop_on_fall", episode.stop_on_fall},
+            {"start_lying", FallDirectionName(episode.start_lying)}}}};
 }
 
 nlohmann::json LearnResult::Summary() const {
   return {{"best_fitness", best.fitness},
           {"best_speed_mps", best.metrics.mean_speed},
           {"fell", best.metrics.fell},
+          {"stood_up", best.metrics.stood_up},
+          {"time_to_stand_s", best.metrics.time_to_stand},
           {"non_foot_contact", best.metrics.non_foot_contact},
           {"evaluations", evaluations},
           {"episodes", episodes},
@@ -264,9 +273,10 @@ nlohmann::json LearnResult::Summary() const {
           {"fitness", fitness}};
 }
 
-LearnResult Learn(const LearnConfig& config,
+LearnResult Learn(const LearnConfig& requested,
                   const std::function<void(const GenerationReport&)>& progress) {
   const Clock::time_point start = Clock::now();
+  const LearnConfig config = WithTask(requested);
   std::vector<std::string> inferred;
   std::shared_ptr<const Robot> robot =
       config.model.empty() ? Robot::Load(config.robot) : Robot::FromModel(config.model, &inferred);

@@ -120,8 +120,9 @@ nlohmann::json Fitness::settings() const {
 
 namespace {
 
-Realism ReadRealism(SettingsReader& r) {
+Realism ReadRealism(SettingsReader& r, bool enabled) {
   Realism out;
+  out.enabled = enabled;
   out.enabled = r.Bool("realism", out.enabled);
   out.crawl_share = r.Real("crawl_share", out.crawl_share);
   r.CheckRange("crawl_share", out.crawl_share, 0, 1);
@@ -199,6 +200,24 @@ class Speed final : public Fitness {
   nlohmann::json DoSettings() const override { return nlohmann::json::object(); }
 };
 
+// Getting up (issue #6): standing upright at standing height, soon, and stable. Up to 1 for
+// posture (Metrics: height share capped at 1 x (1 + cos tilt) / 2), half the posture at the end
+// and half the best reached on the way (a partial get-up shows progress), plus 1 + the share of
+// the episode left when it stood up for good (stood_up: upright for the robot's [getup] hold_s
+// until the end), so any get-up outscores every failure and a sooner one more.
+class Getup final : public Fitness {
+ public:
+  explicit Getup(Realism realism) : Fitness("getup", 1, realism, {}) {}
+
+ private:
+  double DoScore(const Metrics& m) const override {
+    const double posture = 0.5 * m.final_posture + 0.5 * m.best_posture;
+    if (!m.stood_up || !(m.duration > 0)) return posture;
+    return posture + 1 + std::clamp(1 - m.time_to_stand / m.duration, 0.0, 1.0);
+  }
+  nlohmann::json DoSettings() const override { return nlohmann::json::object(); }
+};
+
 // Forward speed discounted by the energy spent per unit weight and distance.
 class CostOfTransport final : public Fitness {
  public:
@@ -225,7 +244,7 @@ std::pair<double, double> ReadRange(SettingsReader& r, const std::string& key, d
 }  // namespace
 
 std::vector<std::string> FitnessNames() {
-  return {"cost-of-transport", "distance-stability", "robust", "speed", "tracking"};
+  return {"cost-of-transport", "distance-stability", "getup", "robust", "speed", "tracking"};
 }
 
 std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::json& settings) {
@@ -235,7 +254,8 @@ std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::js
         fmt::format("unknown fitness '{}'; valid: {}", name, fmt::join(names, ", ")));
   }
   SettingsReader r(name, settings);
-  const Realism realism = ReadRealism(r);
+  // Getting up touches the ground with everything: no realism factor unless asked for.
+  const Realism realism = ReadRealism(r, name != "getup");
   std::unique_ptr<Fitness> out;
   if (name == "distance-stability") {
     out = std::make_unique<DistanceStability>(realism);
@@ -260,6 +280,8 @@ std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::js
     out = std::make_unique<Tracking>(speed, kp, kd, realism);
   } else if (name == "speed") {
     out = std::make_unique<Speed>(realism);
+  } else if (name == "getup") {
+    out = std::make_unique<Getup>(realism);
   } else {
     out = std::make_unique<CostOfTransport>(realism);
   }

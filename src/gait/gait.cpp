@@ -26,6 +26,7 @@ constexpr Entry kGaits[] = {
     {"command-string", MakeCommandStringGait},
     {"cpg", MakeCpgGait},
     {"fourier", MakeFourierGait},
+    {"keyframes", MakeKeyframesGait},
     {"locus", MakeLocusGait},
     {"oscillator", MakeOscillatorGait},
 };

@@ -22,6 +22,7 @@ std::unique_ptr<Gait> MakeCpgGait(const nlohmann::json& settings);
 std::unique_ptr<Gait> MakeFourierGait(const nlohmann::json& settings);
 std::unique_ptr<Gait> MakeLocusGait(const nlohmann::json& settings);
 std::unique_ptr<Gait> MakeCommandStringGait(const nlohmann::json& settings);
+std::unique_ptr<Gait> MakeKeyframesGait(const nlohmann::json& settings);
 
 namespace gait_internal {
 

@@ -13,7 +13,14 @@
 //   population variances; theta = sqrt(var roll + var pitch + var yaw) (seed 002 eq. 2a).
 // - A fall: torso origin below fall.min_torso_height above the floor, or its up axis more than
 //   fall.max_tilt from vertical, at every sample for at least fall.min_duration; time_to_fall is
-//   when that began.
+//   when that began. fall_direction: what a FallClassifier fed the accelerometer and gyro at
+//   every sample says at that moment (seed 001 3.2), the robot's own account of the fall.
+// - Standing: torso origin at least getup.stand_height_share of the standing height and tilt
+//   within getup.upright_tilt at a sample; time_to_stand is when the last such unbroken stretch
+//   began, stood_up when it reaches the last sample and lasted getup.hold.
+// - start_lying: the standing pose turned 90° about world y or x before it is put on the floor;
+//   the settle then lets it come to rest lying. push: added to the free joint's linear velocity
+//   at the start of the control step at push_time.
 // - energy = sum over MuJoCo steps of sum over servos |force * actuator velocity| * timestep;
 //   cost_of_transport = energy / (total mass * 9.81 * torso_forward), 0 when torso_forward is
 //   under 1 mm (no progress: a cost-of-transport fitness must look at the distance too).
@@ -140,6 +147,13 @@ nlohmann::json Metrics::ToJson() const {
       {"low_torso_share", FiniteOrNull(low_torso_share)},
       {"fell", fell},
       {"time_to_fall", FiniteOrNull(time_to_fall)},
+      {"fall_direction", FallDirectionName(fall_direction)},
+      {"stood_up", stood_up},
+      {"time_to_stand", FiniteOrNull(time_to_stand)},
+      {"final_height_share", FiniteOrNull(final_height_share)},
+      {"final_uprightness", FiniteOrNull(final_uprightness)},
+      {"final_posture", FiniteOrNull(final_posture)},
+      {"best_posture", FiniteOrNull(best_posture)},
       {"energy", FiniteOrNull(energy)},
       {"cost_of_transport", FiniteOrNull(cost_of_transport)},
       {"servo_reversals", servo_reversals},
@@ -164,6 +178,7 @@ struct Episode::Impl {
   std::unique_ptr<mjModel, ModelDel> randomized;  // made on the first randomized episode
   std::unique_ptr<mjData, DataDel> data;
   int free_qadr = -1;  // qpos address of the torso's free joint, -1 when fixed
+  int free_vadr = -1;  // its qvel address
   double floor_z = 0;
   std::vector<int> foot_of_geom;     // per geom: index into feet, -1 when not a foot
   std::vector<uint8_t> robot_geom;   // per geom: belongs to the robot (not the world body)
@@ -176,10 +191,24 @@ struct Episode::Impl {
   std::vector<int8_t> vel_sign;
   std::vector<int64_t> at_limit;
 
-  // The standing pose with the lowest robot geom on the floor (qpos0's x, y and orientation).
-  void PlaceStanding(const mjModel* m, mjData* d, const Robot& robot) const {
+  // The standing pose with the lowest robot geom on the floor (qpos0's x, y and orientation),
+  // or lying: that orientation turned 90° about world y (front: face down, back: face up) or x
+  // (left, right: on that side).
+  void PlaceStanding(const mjModel* m, mjData* d, const Robot& robot, FallDirection lying) const {
     for (const ActuatedJoint& j : robot.joints()) d->qpos[j.qpos_adr] = j.standing;
     if (free_qadr < 0) return;
+    if (lying != FallDirection::kNone) {
+      const double h = std::sqrt(0.5);
+      mjtNum turn[4] = {h, 0, 0, 0};
+      if (lying == FallDirection::kFront) turn[2] = h;
+      if (lying == FallDirection::kBack) turn[2] = -h;
+      if (lying == FallDirection::kLeft) turn[1] = -h;
+      if (lying == FallDirection::kRight) turn[1] = h;
+      mjtNum q[4];
+      mju_mulQuat(q, turn, d->qpos + free_qadr + 3);
+      mju_normalize4(q);
+      std::copy(q, q + 4, d->qpos + free_qadr + 3);
+    }
     mj_kinematics(m, d);
     double lowest = std::numeric_limits<double>::infinity();
     for (int g = 0; g < m->ngeom; ++g) {
@@ -201,6 +230,7 @@ Episode::Episode(std::shared_ptr<const Robot> robot) : robot_(std::move(robot)),
   for (int j = 0; j < m->njnt; ++j) {
     if (m->jnt_type[j] == mjJNT_FREE && m->jnt_bodyid[j] == robot_->torso_body()) {
       s.free_qadr = m->jnt_qposadr[j];
+      s.free_vadr = m->jnt_dofadr[j];
     }
   }
   s.floor_z = sim::FloorZ(m);
@@ -302,7 +332,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
 
   // Reset, stand, settle.
   mj_resetData(m, d);
-  s.PlaceStanding(m, d, robot);
+  s.PlaceStanding(m, d, robot, settings.start_lying);
   for (size_t i = 0; i < n; ++i) {
     s.commanded[i] = joints[i].standing;
     d->ctrl[joints[i].actuator_id] = joints[i].standing;
@@ -379,6 +409,11 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   double next_frame = 0;
   double last_x = x0, last_y = y0;  // torso at the last sample (a diverged state is not used)
   double prev_height = 0;
+  FallClassifier classifier(robot);
+  const GetupSettings& getup = robot.getup();
+  double upright_since = -1, last_t = 0, last_tilt = 0, last_z = 0;
+  const int64_t push_step = static_cast<int64_t>(std::ceil(settings.push_time / cdt - 1e-9));
+  const bool pushing = settings.push[0] != 0 || settings.push[1] != 0 || settings.push[2] != 0;
 
   SensorReadings sensors;
   sensors.q = s.q;
@@ -508,20 +543,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
       next_frame += settings.record_dt;
     }
 
-    // Falls.
-    const bool down = z < fall.min_torso_height || tilt > fall.max_tilt;
-    if (down) {
-      if (fall_onset < 0) fall_onset = t;
-      if (!out.fell && t - fall_onset >= fall.min_duration - 1e-9) {
-        out.fell = true;
-        out.time_to_fall = fall_onset;
-      }
-    } else {
-      fall_onset = -1;
-    }
-    if (k >= control_steps || (out.fell && settings.stop_on_fall)) break;
-
-    // Control.
+    // The IMU, as the controller and the fall classifier read it.
     if (robot.accelerometer_adr() >= 0) {
       std::copy(d->sensordata + robot.accelerometer_adr(),
                 d->sensordata + robot.accelerometer_adr() + 3, s.accel.begin());
@@ -530,6 +552,38 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
       std::copy(d->sensordata + robot.gyro_adr(), d->sensordata + robot.gyro_adr() + 3,
                 s.gyro.begin());
     }
+    classifier.Update(cdt, s.accel, s.gyro);
+
+    // Falls, and standing.
+    const bool down = z < fall.min_torso_height || tilt > fall.max_tilt;
+    if (down) {
+      if (fall_onset < 0) fall_onset = t;
+      if (!out.fell && t - fall_onset >= fall.min_duration - 1e-9) {
+        out.fell = true;
+        out.time_to_fall = fall_onset;
+        // The direction as the accelerometer says it (seed 001 3.2); a fall by height alone
+        // with the filtered tilt under the limit is still classified by its larger component.
+        out.fall_direction = Classify(classifier.up());
+      }
+    } else {
+      fall_onset = -1;
+    }
+    const bool upright =
+        z >= getup.stand_height_share * standing_height && tilt <= getup.upright_tilt;
+    if (!upright) {
+      upright_since = -1;
+    } else if (upright_since < 0) {
+      upright_since = t;
+    }
+    last_t = t;
+    last_tilt = tilt;
+    last_z = z;
+    const double posture = std::clamp(z / standing_height, 0.0, 1.0) * (1 + std::cos(tilt)) / 2;
+    out.best_posture = std::max(out.best_posture, posture);
+    out.final_posture = posture;
+    if (k >= control_steps || (out.fell && settings.stop_on_fall)) break;
+
+    // Control.
     sensors.time = t;
     std::copy(s.commanded.begin(), s.commanded.end(), s.targets.begin());
     controller.Targets(sensors, s.targets);
@@ -549,6 +603,10 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     const double* applied = s.ring.data() + static_cast<size_t>((k + 1) % ring_rows) * n;
     if (latency_steps == 0) applied = row;
     for (size_t i = 0; i < n; ++i) d->ctrl[joints[i].actuator_id] = applied[i];
+
+    if (pushing && k == push_step && s.free_vadr >= 0) {
+      for (int i = 0; i < 3; ++i) d->qvel[s.free_vadr + i] += settings.push[i];
+    }
 
     // Physics.
     bool bad = false;
@@ -575,6 +633,10 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   out.steps = physics_steps;
   out.duration = static_cast<double>(physics_steps) * ts;
   if (!out.fell) out.time_to_fall = out.duration;
+  out.stood_up = upright_since >= 0 && last_t - upright_since >= getup.hold - 1e-9;
+  out.time_to_stand = out.stood_up ? upright_since : out.duration;
+  out.final_height_share = standing_height > 0 ? last_z / standing_height : 0;
+  out.final_uprightness = std::cos(last_tilt);
   out.torso_forward = last_x - x0;
   out.lateral_drift = last_y - y0;
   out.foot_forward = foot_forward;
@@ -611,11 +673,17 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   if (out.unstable) {
     // Whatever the diverged state says is meaningless: keep it finite for the JSON and the
     // fitness (which penalizes the flag).
-    for (double* v :
-         {&out.torso_forward, &out.foot_forward, &out.mean_speed, &out.lateral_drift,
-          &out.heading_change, &out.roll_mean, &out.roll_var, &out.pitch_mean, &out.pitch_var,
-          &out.yaw_var, &out.max_tilt, &out.theta, &out.mean_torso_height, &out.energy,
-          &out.cost_of_transport, &out.peak_torque, &out.foot_clearance, &out.foot_slip_speed}) {
+    for (double* v : {&out.torso_forward,      &out.foot_forward,
+                      &out.mean_speed,         &out.lateral_drift,
+                      &out.heading_change,     &out.roll_mean,
+                      &out.roll_var,           &out.pitch_mean,
+                      &out.pitch_var,          &out.yaw_var,
+                      &out.max_tilt,           &out.theta,
+                      &out.mean_torso_height,  &out.energy,
+                      &out.cost_of_transport,  &out.peak_torque,
+                      &out.foot_clearance,     &out.foot_slip_speed,
+                      &out.final_height_share, &out.final_uprightness,
+                      &out.final_posture,      &out.best_posture}) {
       if (!std::isfinite(*v)) *v = 0;
     }
   }

@@ -303,6 +303,7 @@ class RobotLoader {
 
   std::shared_ptr<const Robot> FromToml(const std::string& toml_text) {
     robot_->toml_text_ = toml_text;
+    robot_->source_ = file_;
     toml::table root;
     try {
       root = toml::parse(toml_text, file_);
@@ -313,7 +314,7 @@ class RobotLoader {
     }
     CheckKeys(root, "",
               {"name", "description", "model", "torso", "feet", "legs", "mirror", "standing",
-               "fall", "servo", "defaults", "sources"},
+               "fall", "servo", "defaults", "getup", "sources"},
               /*strict=*/false);
     robot_->name_ = String(root, "", "name", true);
     String(root, "", "description", false);
@@ -433,13 +434,23 @@ class RobotLoader {
     if (const toml::node* fn = root.get("fall")) {
       const toml::table* t = fn->as_table();
       if (!t) Fail("'fall' must be a table", fn);
-      CheckKeys(*t, "fall", {"min_torso_height_m", "max_tilt_deg", "min_duration_s"});
+      CheckKeys(*t, "fall",
+                {"min_torso_height_m", "max_tilt_deg", "min_duration_s", "filter_s",
+                 "rest_speed_dps", "rest_s"});
       fall.min_torso_height = Number(*t, "fall", "min_torso_height_m", fall.min_torso_height);
       fall.max_tilt = Number(*t, "fall", "max_tilt_deg", fall.max_tilt / kDeg) * kDeg;
       fall.min_duration = Number(*t, "fall", "min_duration_s", fall.min_duration);
       if (fall.min_duration < 0)
         Fail("[fall] 'min_duration_s' must be >= 0", t->get("min_duration_s"));
+      fall.filter = Number(*t, "fall", "filter_s", fall.filter);
+      if (fall.filter < 0) Fail("[fall] 'filter_s' must be >= 0", t->get("filter_s"));
+      fall.rest_speed = Number(*t, "fall", "rest_speed_dps", fall.rest_speed / kDeg) * kDeg;
+      if (!(fall.rest_speed > 0))
+        Fail("[fall] 'rest_speed_dps' must be > 0", t->get("rest_speed_dps"));
+      fall.rest_time = Number(*t, "fall", "rest_s", fall.rest_time);
+      if (fall.rest_time < 0) Fail("[fall] 'rest_s' must be >= 0", t->get("rest_s"));
     }
+    ReadGetup(root);
 
     // [servo]
     double torque = 0, speed = 0;
@@ -515,6 +526,7 @@ class RobotLoader {
       if (inferred) inferred->push_back(line);
     };
     robot_->name_ = name;
+    robot_->source_ = file_;
     CollectJoints();
     int free_joint = -1;
     for (int j = 0; j < m_->njnt && free_joint < 0; ++j) {
@@ -632,6 +644,95 @@ class RobotLoader {
     std::string where = file_;
     if (at && at->source().begin.line > 0) where += ":" + std::to_string(at->source().begin.line);
     throw std::invalid_argument(where + ": " + msg);
+  }
+
+  // [getup] and its motions [getup.front], [getup.back], [getup.side].
+  void ReadGetup(const toml::table& root) {
+    GetupSettings& g = robot_->getup_;
+    const toml::node* gn = root.get("getup");
+    if (!gn) return;
+    const toml::table* t = gn->as_table();
+    if (!t) Fail("'getup' must be a table", gn);
+    CheckKeys(*t, "getup",
+              {"stand_height_share", "upright_tilt_deg", "hold_s", "time_limit_s", "front", "back",
+               "side"});
+    g.stand_height_share = Number(*t, "getup", "stand_height_share", g.stand_height_share);
+    if (!(g.stand_height_share > 0 && g.stand_height_share <= 1.5)) {
+      Fail("[getup] 'stand_height_share' must be in (0, 1.5]", t->get("stand_height_share"));
+    }
+    g.upright_tilt = Number(*t, "getup", "upright_tilt_deg", g.upright_tilt / kDeg) * kDeg;
+    if (!(g.upright_tilt > 0))
+      Fail("[getup] 'upright_tilt_deg' must be > 0", t->get("upright_tilt_deg"));
+    g.hold = Number(*t, "getup", "hold_s", g.hold);
+    if (g.hold < 0) Fail("[getup] 'hold_s' must be >= 0", t->get("hold_s"));
+    g.time_limit = Number(*t, "getup", "time_limit_s", g.time_limit);
+    if (!(g.time_limit > 0)) Fail("[getup] 'time_limit_s' must be > 0", t->get("time_limit_s"));
+    for (const char* name : {"front", "back", "side"}) {
+      const toml::node* mn = t->get(name);
+      if (!mn) continue;
+      const std::string where = std::string("getup.") + name;
+      const toml::table* mt = mn->as_table();
+      if (!mt) Fail("'" + where + "' must be a table", mn);
+      CheckKeys(*mt, where, {"joints", "durations_s", "frames_deg", "stand_s", "then", "made"});
+      GetupMotion m;
+      m.name = name;
+      m.made = String(*mt, where, "made", false);
+      m.then = String(*mt, where, "then", false);
+      m.stand_time = Number(*mt, where, "stand_s", m.stand_time);
+      if (!(m.stand_time > 0)) Fail("[" + where + "] 'stand_s' must be > 0", mt->get("stand_s"));
+      const toml::array* joints = (*mt)["joints"].as_array();
+      if (!joints || joints->empty())
+        Fail("[" + where + "] 'joints' must be a non-empty list of joint names", mt);
+      for (const toml::node& jn : *joints) {
+        const auto jname = jn.value<std::string>();
+        if (!jn.is_string()) Fail("[" + where + "] 'joints' must hold strings", &jn);
+        const int j = Actuated("[" + where + "] joint", *jname, &jn);
+        if (std::find(m.joints.begin(), m.joints.end(), j) != m.joints.end())
+          Fail("[" + where + "] joint '" + *jname + "' is listed twice", &jn);
+        m.joints.push_back(j);
+      }
+      const toml::array* durations = (*mt)["durations_s"].as_array();
+      const toml::array* frames = (*mt)["frames_deg"].as_array();
+      if (!durations || !frames || durations->empty() || durations->size() != frames->size()) {
+        Fail("[" + where + "] needs 'durations_s' and 'frames_deg' of the same non-zero length",
+             mt);
+      }
+      for (size_t f = 0; f < frames->size(); ++f) {
+        Keyframe k;
+        const toml::node& dn = *durations->get(f);
+        if (!dn.is_number() || !(*dn.value<double>() > 0))
+          Fail("[" + where + "] durations_s[" + std::to_string(f) + "] must be > 0", &dn);
+        k.duration = *dn.value<double>();
+        const toml::array* row = frames->get(f)->as_array();
+        if (!row || row->size() != m.joints.size()) {
+          Fail("[" + where + "] frames_deg[" + std::to_string(f) + "] must hold " +
+                   std::to_string(m.joints.size()) + " angles (one per joint)",
+               frames->get(f));
+        }
+        for (size_t i = 0; i < row->size(); ++i) {
+          const toml::node& an = *row->get(i);
+          if (!an.is_number()) Fail("[" + where + "] frames_deg holds a non-number", &an);
+          const ActuatedJoint& aj = robot_->joints_[m.joints[i]];
+          const double unit = m_->jnt_type[aj.joint_id] == mjJNT_HINGE ? kDeg : 1.0;
+          const double v = *an.value<double>() * unit;
+          if (v < aj.lo - 1e-9 || v > aj.hi + 1e-9) {
+            Fail("[" + where + "] frames_deg[" + std::to_string(f) + "] " + aj.name + " = " +
+                     std::to_string(*an.value<double>()) + " is outside the joint's range",
+                 &an);
+          }
+          k.angles.push_back(v);
+        }
+        m.frames.push_back(std::move(k));
+      }
+      g.motions.push_back(std::move(m));
+    }
+    for (const GetupMotion& m : g.motions) {
+      if (!m.then.empty() && (m.then == m.name || !g.Find(m.then))) {
+        Fail("[getup." + m.name + "] then = '" + m.then +
+                 "' must name another motion of [getup] (front, back, side)",
+             (*t)[m.name]["then"].node());
+      }
+    }
   }
 
   static std::string Section(const std::string& table) {

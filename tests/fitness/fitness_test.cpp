@@ -106,8 +106,8 @@ TEST(FitnessTest, TrackingIsSeed001Equation5) {
 
 TEST(FitnessTest, BadNamesAndSettingsAreNamed) {
   EXPECT_EQ(ErrorOf([] { MakeFitness("fastest"); }),
-            "unknown fitness 'fastest'; valid: cost-of-transport, distance-stability, robust, "
-            "speed, tracking");
+            "unknown fitness 'fastest'; valid: cost-of-transport, distance-stability, getup, "
+            "robust, speed, tracking");
   EXPECT_EQ(ErrorOf([] {
               MakeFitness("robust", {{"episodes", 0}});
             }),
@@ -121,6 +121,33 @@ TEST(FitnessTest, BadNamesAndSettingsAreNamed) {
             }),
             "speed: unknown setting 'delta_max'; valid: crawl_share, max_limit_share, max_slip, "
             "min_clearance, realism");
+}
+
+// Getting up: any get-up beats every failure, a sooner one scores more, and a robot that ends
+// higher and more upright scores more among failures.
+TEST(FitnessTest, GetupRewardsStandingSoonAndUpright) {
+  const auto f = MakeFitness("getup");
+  EXPECT_FALSE(f->realism().enabled);
+  Metrics lying;
+  lying.duration = 5;
+  lying.final_posture = lying.best_posture = 0.1;
+  Metrics kneeling = lying;  // got half up and stayed there
+  kneeling.final_posture = 0.5;
+  kneeling.best_posture = 0.6;
+  Metrics stood = lying;
+  stood.final_posture = stood.best_posture = 1.0;
+  stood.stood_up = true;
+  stood.time_to_stand = 3;
+  Metrics sooner = stood;
+  sooner.time_to_stand = 2;
+  EXPECT_NEAR(f->ScoreOne(lying), 0.1, 1e-12);
+  EXPECT_NEAR(f->ScoreOne(kneeling), 0.55, 1e-12);
+  EXPECT_NEAR(f->ScoreOne(stood), 1 + 1 + 0.4, 1e-12);
+  EXPECT_NEAR(f->ScoreOne(sooner), 1 + 1 + 0.6, 1e-12);
+  // Upright at the end but not for long enough: posture only, below any get-up.
+  Metrics wobbly = stood;
+  wobbly.stood_up = false;
+  EXPECT_LT(f->ScoreOne(wobbly), 1.0 + 1e-12);
 }
 
 }  // namespace

@@ -22,15 +22,16 @@ using gait_test::TargetsAt;
 constexpr double kPi = 3.14159265358979323846;
 
 TEST(Gaits, NamesAndUnknownGait) {
-  EXPECT_EQ(GaitNames(),
-            (std::vector<std::string>{"command-string", "cpg", "fourier", "locus", "oscillator"}));
+  EXPECT_EQ(GaitNames(), (std::vector<std::string>{"command-string", "cpg", "fourier", "keyframes",
+                                                   "locus", "oscillator"}));
   for (const std::string& name : GaitNames()) EXPECT_EQ(MakeGait(name)->name(), name);
   try {
     MakeGait("x");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
-                 "unknown gait 'x'; valid: command-string, cpg, fourier, locus, oscillator");
+                 "unknown gait 'x'; valid: command-string, cpg, fourier, keyframes, locus, "
+                 "oscillator");
   }
 }
 
@@ -66,9 +67,9 @@ TEST(Gaits, TargetsWriteEveryJointWithoutAllocating) {
   const auto biped = gait_test::Biped();
   const auto darwin = gait_test::Darwin();
   const std::vector<std::pair<std::string, const Robot*>> cases = {
-      {"oscillator", quad.get()}, {"oscillator", darwin.get()},   {"oscillator", biped.get()},
-      {"cpg", quad.get()},        {"fourier", biped.get()},       {"fourier", darwin.get()},
-      {"locus", quad.get()},      {"command-string", biped.get()}};
+      {"oscillator", quad.get()}, {"oscillator", darwin.get()},    {"oscillator", biped.get()},
+      {"cpg", quad.get()},        {"fourier", biped.get()},        {"fourier", darwin.get()},
+      {"locus", quad.get()},      {"command-string", biped.get()}, {"keyframes", biped.get()}};
   for (const auto& [name, robot] : cases) {
     const auto gait = MakeGait(name);
     const SearchSpace space = gait->Space(*robot);
