@@ -49,6 +49,32 @@ check learn-config 0 "$bin" learn --config "$out/c.toml" --seed 4 --out "$out/ru
 grep -q '"evaluations": 12' /tmp/evogait_cli_out.$$ || { echo "FAIL --config budget"; fail=1; }
 grep -q '"seed": 4' "$out/run2/best.json" || { echo "FAIL --seed over --config"; fail=1; }
 check learn-bad-budget 2 "$bin" learn --budget 0 --out "$out/run3"
+# Falls and get-ups (issue #6).
+check getup-help 0 "$bin" bench getup --help
+check learn-bad-task 2 "$bin" learn --task dance --out "$out/run4"
+grep -q "unknown task 'dance'; valid: walk, getup-front, getup-back, getup-side" /tmp/evogait_cli_err.$$ ||
+  { echo "FAIL learn-bad-task message"; cat /tmp/evogait_cli_err.$$; fail=1; }
+check learn-getup-tiny 0 "$bin" learn --robot brat --task getup-back --budget 8 --workers 1 \
+  --set episode.duration=0.5 --out "$out/run5" --json
+grep -q '"fitness": "getup"' /tmp/evogait_cli_out.$$ || { echo "FAIL getup task fitness"; fail=1; }
+grep -q '"gait": "keyframes"' /tmp/evogait_cli_out.$$ || { echo "FAIL getup task gait"; fail=1; }
+# A robot without get-up motions: the bench names what is missing and how to evolve it.
+robots="$(cd "$(dirname "$0")/../../robots" && pwd)"
+mkdir -p "$out/bare"
+cp "$robots/brat/model.xml" "$out/bare/"
+sed '/^\[getup\]/,$d' "$robots/brat/robot.toml" > "$out/bare/robot.toml"
+check getup-no-motions 2 "$bin" bench getup --robot "$out/bare/robot.toml" --trials 1
+grep -qF "robot 'brat' has no get-up motion [getup.front] in $out/bare/robot.toml; evolve one with \`evogait learn --robot brat --task getup-front\`" \
+  /tmp/evogait_cli_err.$$ || { echo "FAIL getup-no-motions message"; cat /tmp/evogait_cli_err.$$; fail=1; }
+check getup-bad-trials 2 "$bin" bench getup --robot brat --trials 0
+# Deterministic for a seed.
+check getup-brat 0 "$bin" bench getup --robot brat --trials 1 --seed 5 --json
+cp /tmp/evogait_cli_out.$$ "$out/g1.json"
+check getup-brat-again 0 "$bin" bench getup --robot brat --trials 1 --seed 5 --json
+cmp -s /tmp/evogait_cli_out.$$ "$out/g1.json" || { echo "FAIL bench getup not deterministic"; fail=1; }
+for key in success_rate median_time_s trials misclassified; do
+  grep -q "\"$key\"" "$out/g1.json" || { echo "FAIL bench getup --json lacks $key"; fail=1; }
+done
 rm -rf "$out"
 rm -f /tmp/evogait_cli_out.$$ /tmp/evogait_cli_err.$$
 exit $fail
