@@ -116,6 +116,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/fitness/fitness_test.cpp
     tests/eval/evaluator_test.cpp
     tests/eval/learn_test.cpp
+    tests/eval/getup_task_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt

@@ -106,7 +106,8 @@ TEST(LearnTest, UnknownNamesAreRefusedBeforeAnyWork) {
   LearnConfig c = Tiny(1);
   c.gait = "moonwalk";
   EXPECT_EQ(ErrorOf([&] { Learn(c); }),
-            "unknown gait 'moonwalk'; valid: command-string, cpg, fourier, locus, oscillator");
+            "unknown gait 'moonwalk'; valid: command-string, cpg, fourier, keyframes, locus, "
+            "oscillator");
   c = Tiny(1);
   c.optimizer = "annealing";
   EXPECT_EQ(ErrorOf([&] { Learn(c); }).rfind("unknown optimizer 'annealing'; valid: ", 0), 0u);

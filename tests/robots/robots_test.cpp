@@ -14,6 +14,7 @@
 
 #include "evogait/episode.hpp"
 #include "evogait/gait.hpp"
+#include "evogait/recovery.hpp"
 #include "evogait/robot.hpp"
 
 namespace evogait {
@@ -227,6 +228,27 @@ INSTANTIATE_TEST_SUITE_P(Robots, BuiltInRobot, ::testing::ValuesIn(kRobots),
                          [](const ::testing::TestParamInfo<Expected>& info) {
                            return info.param.name;
                          });
+
+// The shipped get-up motions do what robot.toml says: lying each way, the robot's own
+// classifier sees which way, and the motion stands it up within its time limit.
+TEST(BuiltInRobots, BratGetsUpFromEveryDirection) {
+  const auto robot = Robot::Load("brat");
+  Episode episode(robot);
+  for (FallDirection d : {FallDirection::kFront, FallDirection::kBack, FallDirection::kLeft,
+                          FallDirection::kRight}) {
+    GetupController controller(*robot);
+    EpisodeSettings s;
+    s.start_lying = d;
+    s.stop_on_fall = false;
+    s.duration = 6;
+    const Metrics m = episode.Run(controller, s);
+    ASSERT_GE(controller.count(), 1u) << FallDirectionName(d);
+    EXPECT_EQ(controller.events()[0].direction, d);
+    EXPECT_TRUE(m.stood_up) << FallDirectionName(d);
+    EXPECT_LT(m.time_to_stand - controller.events()[0].start_time, robot->getup().time_limit);
+    EXPECT_EQ(controller.phase(), GetupController::Phase::kStanding);
+  }
+}
 
 }  // namespace
 }  // namespace evogait

@@ -138,7 +138,7 @@ TEST(Robot, MissingRequiredKeysAndUnknownKeys) {
   EXPECT_EQ(ErrorOf(test::TinyMjcf(), toml),
             "robot.toml:" + std::to_string(LineOf(toml, "max_tilt")) +
                 ": [fall] unknown key 'max_tilt' (known: min_torso_height_m, max_tilt_deg, "
-                "min_duration_s)");
+                "min_duration_s, filter_s, rest_speed_dps, rest_s)");
 }
 
 TEST(Robot, TorqueMustAgreeWithForcerange) {
