@@ -68,10 +68,12 @@ grep -qF "robot 'brat' has no get-up motion [getup.front] in $out/bare/robot.tom
   /tmp/evogait_cli_err.$$ || { echo "FAIL getup-no-motions message"; cat /tmp/evogait_cli_err.$$; fail=1; }
 check getup-bad-trials 2 "$bin" bench getup --robot brat --trials 0
 # Deterministic for a seed.
-check getup-brat 0 "$bin" bench getup --robot brat --trials 1 --seed 5 --json
+check getup-brat 0 "$bin" bench getup --robot brat --trials 2 --seed 5 --json
 cp /tmp/evogait_cli_out.$$ "$out/g1.json"
-check getup-brat-again 0 "$bin" bench getup --robot brat --trials 1 --seed 5 --json
+check getup-brat-again 0 "$bin" bench getup --robot brat --trials 2 --seed 5 --json
 cmp -s /tmp/evogait_cli_out.$$ "$out/g1.json" || { echo "FAIL bench getup not deterministic"; fail=1; }
+check getup-brat-workers 0 "$bin" bench getup --robot brat --trials 2 --seed 5 --workers 2 --json
+cmp -s /tmp/evogait_cli_out.$$ "$out/g1.json" || { echo "FAIL bench getup depends on --workers"; fail=1; }
 for key in success_rate median_time_s trials misclassified; do
   grep -q "\"$key\"" "$out/g1.json" || { echo "FAIL bench getup --json lacks $key"; fail=1; }
 done
