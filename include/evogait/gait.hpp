@@ -48,9 +48,9 @@ class Gait {
                                                      const Genome& genome) const = 0;
 };
 
-// Gaits by name: oscillator, cpg, fourier, locus, command-string, keyframes (get-up motions). Settings are the gait's own
-// keys (for example {"harmonics": 3} for fourier). Throws std::invalid_argument for an unknown
-// name, listing the valid ones, or a bad setting.
+// Gaits by name: oscillator, cpg, fourier, locus, command-string, keyframes (get-up motions).
+// Settings are the gait's own keys (for example {"harmonics": 3} for fourier). Throws
+// std::invalid_argument for an unknown name, listing the valid ones, or a bad setting.
 std::unique_ptr<Gait> MakeGait(const std::string& name,
                                const nlohmann::json& settings = nlohmann::json::object());
 std::vector<std::string> GaitNames();

@@ -45,8 +45,8 @@ struct LearnConfig {
   // std::invalid_argument naming the key.
   void Set(const std::string& assignment);
   // Reads a TOML file with an optional [learn] table (robot, model, task, gait, optimizer,
-  // fitness, budget, time_limit, workers, seed) and [optimizer], [gait], [fitness], [episode] tables of
-  // settings. Throws std::invalid_argument naming the file, the line and the key.
+  // fitness, budget, time_limit, workers, seed) and [optimizer], [gait], [fitness], [episode]
+  // tables of settings. Throws std::invalid_argument naming the file, the line and the key.
   void LoadToml(const std::string& path);
   // The resolved configuration as JSON (recorded with a run).
   nlohmann::json ToJson() const;
@@ -84,7 +84,8 @@ struct LearnResult {
 };
 
 // Runs the learning loop: ask, evaluate on the worker pool, tell, until the budget, the time
-// limit or the optimizer's own criteria stop it. The config's task resolves first (WithTask). `progress` is called after every generation.
+// limit or the optimizer's own criteria stop it. The config's task resolves first (WithTask).
+// `progress` is called after every generation.
 LearnResult Learn(const LearnConfig& config,
                   const std::function<void(const GenerationReport&)>& progress = {});
 

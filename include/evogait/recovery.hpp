@@ -8,6 +8,7 @@
 #include <array>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "evogait/falls.hpp"
 #include "evogait/gait.hpp"
@@ -41,7 +42,6 @@ class GetupController final : public GaitController {
   static constexpr size_t kMaxEvents = 64;
 
  private:
-  const Robot& robot_;
   std::unique_ptr<GaitController> gait_;
   FallClassifier classifier_;
   // One player per direction (front, back, left, right), made up front: Targets() must not
@@ -53,8 +53,7 @@ class GetupController final : public GaitController {
   bool started_ = false, stuck_ = false;
   std::array<GetupEvent, kMaxEvents> events_{};
   size_t stored_ = 0, count_ = 0;
-  std::span<const double> standing_;
-  std::vector<double> standing_pose_;
+  std::vector<double> standing_;
 };
 
 }  // namespace evogait

@@ -128,6 +128,13 @@ void AddLearn(CLI::App& app, int& status) {
         result.best.fitness, result.best.metrics.mean_speed,
         result.best.metrics.fell ? "yes" : "no", 100 * result.best.metrics.non_foot_contact,
         result.evaluations, result.wall_s, summary["stop_reason"].get<std::string>(), o->out);
+    if (config.task != "walk") {
+      std::cerr << fmt::format("{}: {}\n", config.task,
+                               result.best.metrics.stood_up
+                                   ? fmt::format("stood up {:.2f} s after the motion began",
+                                                 result.best.metrics.time_to_stand)
+                                   : std::string("did not stand up"));
+    }
     if (o->json) std::cout << summary.dump(2) << "\n";
     status = 0;
   });

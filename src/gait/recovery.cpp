@@ -12,7 +12,7 @@ int Slot(FallDirection d) { return static_cast<int>(d) - 1; }  // front 0, back 
 }  // namespace
 
 GetupController::GetupController(const Robot& robot, std::unique_ptr<GaitController> gait)
-    : robot_(robot), gait_(std::move(gait)), classifier_(robot) {
+    : gait_(std::move(gait)), classifier_(robot) {
   for (FallDirection d :
        {FallDirection::kFront, FallDirection::kBack, FallDirection::kLeft, FallDirection::kRight}) {
     bool mirror = false;
@@ -21,8 +21,7 @@ GetupController::GetupController(const Robot& robot, std::unique_ptr<GaitControl
       players_[Slot(d)] = std::make_unique<KeyframePlayer>(robot, PlanGetup(robot, motion, mirror));
     }
   }
-  for (const ActuatedJoint& j : robot.joints()) standing_pose_.push_back(j.standing);
-  standing_ = standing_pose_;
+  for (const ActuatedJoint& j : robot.joints()) standing_.push_back(j.standing);
 }
 
 void GetupController::Targets(const SensorReadings& sensors, std::span<double> targets) {

@@ -49,7 +49,8 @@ TEST(GetupTask, UnknownTaskIsNamed) {
     WithTask(c);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "unknown task 'dance'; valid: walk, getup-front, getup-back, getup-side");
+    EXPECT_STREQ(e.what(),
+                 "unknown task 'dance'; valid: walk, getup-front, getup-back, getup-side");
   }
 }
 

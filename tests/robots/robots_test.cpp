@@ -234,8 +234,8 @@ INSTANTIATE_TEST_SUITE_P(Robots, BuiltInRobot, ::testing::ValuesIn(kRobots),
 TEST(BuiltInRobots, BratGetsUpFromEveryDirection) {
   const auto robot = Robot::Load("brat");
   Episode episode(robot);
-  for (FallDirection d : {FallDirection::kFront, FallDirection::kBack, FallDirection::kLeft,
-                          FallDirection::kRight}) {
+  for (FallDirection d :
+       {FallDirection::kFront, FallDirection::kBack, FallDirection::kLeft, FallDirection::kRight}) {
     GetupController controller(*robot);
     EpisodeSettings s;
     s.start_lying = d;
