@@ -61,12 +61,15 @@ add_library(evogait
   src/optim/micro_ais.cpp
   src/sim/robot.cpp
   src/sim/episode.cpp
+  src/sim/falls.cpp
   src/gait/gait.cpp
   src/gait/oscillator.cpp
   src/gait/cpg.cpp
   src/gait/fourier.cpp
   src/gait/locus.cpp
   src/gait/command_string.cpp
+  src/gait/keyframes.cpp
+  src/gait/recovery.cpp
   src/fitness/fitness.cpp
   src/eval/evaluator.cpp
   src/eval/learn.cpp
@@ -76,6 +79,7 @@ add_library(evogait
   ${EVOGAIT_VIEWER_CPP}
   src/store/sweep.cpp
   src/store/table.cpp
+  src/eval/getup_task.cpp
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
@@ -90,6 +94,7 @@ add_library(evogait_bench
   bench/functions.cpp
   bench/optimizers_bench.cpp
   bench/throughput.cpp
+  bench/getup_bench.cpp
 )
 target_include_directories(evogait_bench PUBLIC bench)
 target_link_libraries(evogait_bench PUBLIC evogait PRIVATE Eigen3::Eigen fmt::fmt mujoco::mujoco)
@@ -108,6 +113,7 @@ add_executable(evogait_cli
   src/cli/report_cmd.cpp
   src/cli/video_cmd.cpp
   src/cli/bench_cmd.cpp
+  src/cli/bench_getup_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)
 target_link_libraries(evogait_cli PRIVATE evogait evogait_bench CLI11::CLI11 fmt::fmt)
@@ -133,11 +139,14 @@ if(EVOGAIT_BUILD_TESTS)
     tests/sim/robot_test.cpp
     tests/sim/episode_test.cpp
     tests/gait/gait_test.cpp
+    tests/sim/falls_test.cpp
     tests/gait/oscillator_test.cpp
     tests/gait/cpg_test.cpp
     tests/gait/fourier_test.cpp
     tests/gait/locus_test.cpp
     tests/gait/command_string_test.cpp
+    tests/gait/keyframes_test.cpp
+    tests/gait/recovery_test.cpp
     tests/robots/robots_test.cpp
     tests/fitness/fitness_test.cpp
     tests/eval/evaluator_test.cpp
@@ -146,6 +155,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/report/report_test.cpp
     tests/store/sweep_test.cpp
     tests/store/table_test.cpp
+    tests/eval/getup_task_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt

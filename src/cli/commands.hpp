@@ -19,5 +19,6 @@ void AddSweep(CLI::App& app, int& status);
 void AddTable(CLI::App& app, int& status);
 void AddBenchOptimizers(CLI::App& bench, int& status);
 void AddBenchThroughput(CLI::App& bench, int& status);
+void AddBenchGetup(CLI::App& bench, int& status);
 
 }  // namespace evogait::cli

@@ -38,9 +38,11 @@ int main(int argc, char** argv) {
   evogait::cli::AddSweep(app, status);
   evogait::cli::AddTable(app, status);
   CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers");
+  CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers, throughput, getup");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);
   evogait::cli::AddBenchThroughput(*bench, status);
+  evogait::cli::AddBenchGetup(*bench, status);
 
   try {
     app.parse(argc, argv);

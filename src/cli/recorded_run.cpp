@@ -156,6 +156,13 @@ int WriteRunOutputs(const RecordedRun& run, const LearnConfig& config, const std
       result.best.fitness, result.best.metrics.mean_speed, result.best.metrics.fell ? "yes" : "no",
       100 * result.best.metrics.non_foot_contact, result.evaluations, result.wall_s,
       summary["stop_reason"].get<std::string>(), out);
+  if (config.task != "walk") {
+    std::cerr << fmt::format("{}: {}\n", config.task,
+                             result.best.metrics.stood_up
+                                 ? fmt::format("stood up {:.2f} s after the motion began",
+                                               result.best.metrics.time_to_stand)
+                                 : std::string("did not stand up"));
+  }
   if (run.run_id != 0) {
     std::cerr << fmt::format(
         "recorded as run {} ({:.3f} s of writing, {:.2f} % of the wall time)\n", run.run_id,

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "evogait/getup_task.hpp"
 #include "evogait/registry.hpp"
 #include "evogait/report.hpp"
 #include "evogait/version.hpp"
@@ -138,6 +139,7 @@ void LearnConfig::Set(const std::string& assignment) {
   } else if (part == "episode") {
     SetEpisode(episode, name, value, "--set");
     if (name == "duration") episode_duration_set = true;
+    if (name == "settle") episode_settle_set = true;
   } else {
     throw std::invalid_argument(fmt::format(
         "--set: key '{}' must start with optimizer., gait., fitness. or episode. (for example "
@@ -173,6 +175,7 @@ void LearnConfig::LoadToml(const std::string& path) {
       for (auto e = v.begin(); e != v.end(); ++e) {
         SetEpisode(episode, e.key(), e.value(), path);
         if (e.key() == "duration") episode_duration_set = true;
+        if (e.key() == "settle") episode_settle_set = true;
       }
     } else if (section == "learn") {
       for (auto e = v.begin(); e != v.end(); ++e) {
@@ -196,6 +199,8 @@ void LearnConfig::LoadToml(const std::string& path) {
           robot = str();
         } else if (k == "model") {
           model = str();
+        } else if (k == "task") {
+          task = str();
         } else if (k == "gait") {
           gait = str();
         } else if (k == "optimizer") {
@@ -217,7 +222,7 @@ void LearnConfig::LoadToml(const std::string& path) {
         } else {
           throw std::invalid_argument(fmt::format(
               "{}: unknown key 'learn.{}'; valid: budget, fitness, gait, model, optimizer, robot, "
-              "seed, time_limit, workers",
+              "seed, task, time_limit, workers",
               path, k));
         }
       }
@@ -232,6 +237,7 @@ void LearnConfig::LoadToml(const std::string& path) {
 nlohmann::json LearnConfig::ToJson() const {
   return {{"robot", robot},
           {"model", model},
+          {"task", task},
           {"gait", gait},
           {"optimizer", optimizer},
           {"fitness", fitness},
@@ -246,8 +252,10 @@ nlohmann::json LearnConfig::ToJson() const {
            {{"duration", episode.duration},
             {"control_dt", episode.control_dt},
             {"settle", episode.settle},
-            {"stop_on_fall", episode.stop_on_fall}}},
+            {"stop_on_fall", episode.stop_on_fall},
+            {"start_lying", FallDirectionName(episode.start_lying)}}},
           {"episode_duration_set", episode_duration_set},
+          {"episode_settle_set", episode_settle_set},
           {"initial_genome", initial_genome},
           {"initial_names", initial_names},
           {"init_from", init_from}};
@@ -272,7 +280,11 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
   c.episode.control_dt = e.at("control_dt").get<double>();
   c.episode.settle = e.at("settle").get<double>();
   c.episode.stop_on_fall = e.at("stop_on_fall").get<bool>();
+  c.episode.start_lying =
+      ParseFallDirection(e.value("start_lying", std::string("none")), "episode.start_lying");
+  c.task = j.value("task", std::string("walk"));
   c.episode_duration_set = j.value("episode_duration_set", false);
+  c.episode_settle_set = j.value("episode_settle_set", false);
   c.initial_genome = j.value("initial_genome", Genome{});
   c.initial_names = j.value("initial_names", std::vector<std::string>{});
   c.init_from = j.value("init_from", int64_t{0});
@@ -283,6 +295,8 @@ nlohmann::json LearnResult::Summary() const {
   return {{"best_fitness", best.fitness},
           {"best_speed_mps", best.metrics.mean_speed},
           {"fell", best.metrics.fell},
+          {"stood_up", best.metrics.stood_up},
+          {"time_to_stand_s", best.metrics.time_to_stand},
           {"non_foot_contact", best.metrics.non_foot_contact},
           {"evaluations", evaluations},
           {"episodes", episodes},
@@ -343,7 +357,9 @@ std::shared_ptr<const Robot> RobotFromTexts(const std::string& name, const std::
   return Robot::FromStrings(model_text, toml_text);
 }
 
-LearnSetup ResolveLearn(const LearnConfig& config, std::shared_ptr<const Robot> robot) {
+LearnSetup ResolveLearn(const LearnConfig& requested, std::shared_ptr<const Robot> robot) {
+  // --task getup-*: the keyframes gait, the getup fitness and episodes that start lying.
+  const LearnConfig config = WithTask(requested);
   LearnSetup s;
   if (!robot) {
     robot = config.model.empty() ? Robot::Load(config.robot)

@@ -55,7 +55,7 @@ TEST(LearnConfigTest, TomlFileErrorsNameTheFileAndKey) {
   EXPECT_EQ(ErrorOf([&] { LearnConfig().LoadToml(path); }),
             path +
                 ": unknown key 'learn.budgett'; valid: budget, fitness, gait, model, optimizer, "
-                "robot, seed, time_limit, workers");
+                "robot, seed, task, time_limit, workers");
   std::ofstream(path) << "[learn\n";
   EXPECT_EQ(ErrorOf([&] { LearnConfig().LoadToml(path); }).rfind(path + ":1: ", 0), 0u);
 }
@@ -106,7 +106,8 @@ TEST(LearnTest, UnknownNamesAreRefusedBeforeAnyWork) {
   LearnConfig c = Tiny(1);
   c.gait = "moonwalk";
   EXPECT_EQ(ErrorOf([&] { Learn(c); }),
-            "unknown gait 'moonwalk'; valid: command-string, cpg, fourier, locus, oscillator");
+            "unknown gait 'moonwalk'; valid: command-string, cpg, fourier, keyframes, locus, "
+            "oscillator");
   c = Tiny(1);
   c.optimizer = "annealing";
   EXPECT_EQ(ErrorOf([&] { Learn(c); }).rfind("unknown optimizer 'annealing'; valid: ", 0), 0u);
