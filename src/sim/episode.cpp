@@ -208,6 +208,14 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
   m.unstable = j.at("unstable").get<bool>();
   m.unstable_reason = j.at("unstable_reason").get<std::string>();
   m.steps = j.at("steps").get<int64_t>();
+  m.fall_direction =
+      ParseFallDirection(j.at("fall_direction").get<std::string>(), "fall_direction");
+  m.stood_up = j.at("stood_up").get<bool>();
+  m.time_to_stand = real("time_to_stand");
+  m.final_height_share = real("final_height_share");
+  m.final_uprightness = real("final_uprightness");
+  m.final_posture = real("final_posture");
+  m.best_posture = real("best_posture");
   for (const nlohmann::json& s : j.at("foot_contact_share")) {
     m.foot_contact_share.push_back(FromFiniteOrNull(s, nan));
   }
@@ -716,18 +724,29 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   if (out.unstable) {
     // Whatever the diverged state says is meaningless: keep it finite for the JSON and the
     // fitness (which penalizes the flag).
-    for (double* v : {&out.torso_forward,      &out.foot_forward,
-                      &out.mean_speed,         &out.trial_speed,
+    for (double* v : {&out.torso_forward,
+                      &out.foot_forward,
+                      &out.mean_speed,
+                      &out.trial_speed,
                       &out.lateral_drift,
-                      &out.heading_change,     &out.roll_mean,
-                      &out.roll_var,           &out.pitch_mean,
-                      &out.pitch_var,          &out.yaw_var,
-                      &out.max_tilt,           &out.theta,
-                      &out.mean_torso_height,  &out.energy,
-                      &out.cost_of_transport,  &out.peak_torque,
-                      &out.foot_clearance,     &out.foot_slip_speed,
-                      &out.final_height_share, &out.final_uprightness,
-                      &out.final_posture,      &out.best_posture}) {
+                      &out.heading_change,
+                      &out.roll_mean,
+                      &out.roll_var,
+                      &out.pitch_mean,
+                      &out.pitch_var,
+                      &out.yaw_var,
+                      &out.max_tilt,
+                      &out.theta,
+                      &out.mean_torso_height,
+                      &out.energy,
+                      &out.cost_of_transport,
+                      &out.peak_torque,
+                      &out.foot_clearance,
+                      &out.foot_slip_speed,
+                      &out.final_height_share,
+                      &out.final_uprightness,
+                      &out.final_posture,
+                      &out.best_posture}) {
       if (!std::isfinite(*v)) *v = 0;
     }
   }
