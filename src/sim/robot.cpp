@@ -13,6 +13,7 @@
 
 #include "evogait/robot.hpp"
 
+#include <fmt/format.h>
 #include <mujoco/mujoco.h>
 #include <toml++/toml.h>
 #include <unistd.h>
@@ -148,6 +149,53 @@ std::map<std::string, double> UrdfEfforts(const std::string& urdf) {
   return out;
 }
 
+// The folder holding a URDF's meshes. MuJoCo 2.2.2's URDF import keeps only the file name of
+// each <mesh filename> (ROS models write package://PKG/meshes/x.stl) and looks for it in the
+// compiler's meshdir, so every mesh must be found in one folder: relative to the URDF, or for
+// package://PKG/REST in the URDF's folder or the folders above it (a ROS package's layout).
+// Empty when the URDF has no meshes. Throws naming a mesh that is not found, or the folders
+// when the meshes are spread over several.
+std::string UrdfMeshDir(const std::string& urdf, const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::absolute(path).parent_path();
+  std::vector<std::string> dirs;
+  for (size_t p = 0; (p = urdf.find("<mesh", p)) != std::string::npos; ++p) {
+    const size_t tag_end = urdf.find('>', p);
+    if (tag_end == std::string::npos) break;
+    std::string file = Attr(urdf.substr(p, tag_end - p), "filename");
+    if (file.empty()) continue;
+    std::vector<fs::path> candidates;
+    if (file.rfind("package://", 0) == 0) {
+      const size_t slash = file.find('/', std::strlen("package://"));
+      const std::string rest = slash == std::string::npos ? "" : file.substr(slash + 1);
+      for (fs::path d = base; !d.empty(); d = d.parent_path()) {
+        candidates.push_back(d / rest);
+        if (d == d.root_path()) break;
+      }
+    } else {
+      if (file.rfind("file://", 0) == 0) file = file.substr(std::strlen("file://"));
+      candidates.push_back(fs::path(file).is_absolute() ? fs::path(file) : base / file);
+    }
+    const auto found = std::find_if(candidates.begin(), candidates.end(),
+                                    [](const fs::path& c) { return fs::is_regular_file(c); });
+    if (found == candidates.end()) {
+      std::vector<std::string> looked;
+      for (const fs::path& c : candidates) looked.push_back(c.string());
+      throw std::invalid_argument(fmt::format("{}: mesh '{}' not found (looked for {})",
+                                              path.string(), file, fmt::join(looked, ", ")));
+    }
+    const std::string dir = fs::weakly_canonical(*found).parent_path().string() + "/";
+    if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) dirs.push_back(dir);
+  }
+  if (dirs.size() > 1) {
+    throw std::invalid_argument(fmt::format(
+        "{}: meshes in several folders ({}); MuJoCo 2.2.2's URDF import keeps only file names: "
+        "put the meshes in one folder",
+        path.string(), fmt::join(dirs, ", ")));
+  }
+  return dirs.empty() ? "" : dirs.front();
+}
+
 // URDF -> complete MJCF text: a free joint on the root body, a floor when the model has no
 // plane, and one position servo per hinge/slide joint (kp = 10 * effort: full torque at 0.1 rad
 // of error; force range = the URDF effort limit).
@@ -162,7 +210,8 @@ std::string UrdfToMjcf(const std::filesystem::path& path, std::vector<std::strin
     if (open_end == std::string::npos) {
       throw std::invalid_argument(path.string() + ": not a URDF (no <robot> element)");
     }
-    const std::string dir = std::filesystem::absolute(path).parent_path().string() + "/";
+    std::string dir = UrdfMeshDir(urdf, path);
+    if (dir.empty()) dir = std::filesystem::absolute(path).parent_path().string() + "/";
     patched.insert(open_end + 1,
                    "<mujoco><compiler fusestatic=\"false\" meshdir=\"" + dir + "\"/></mujoco>");
   }

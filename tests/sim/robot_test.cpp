@@ -4,12 +4,14 @@
 #include <mujoco/mujoco.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
+#include "../test_util.hpp"
 #include "test_models.hpp"
 
 namespace evogait {
@@ -300,6 +302,61 @@ TEST(Robot, UrdfIsCompletedWithFreeJointAndServos) {
   EXPECT_EQ(m->jnt_type[0], mjJNT_FREE);
   EXPECT_EQ(robot->torso_body(), mj_name2id(m, mjOBJ_BODY, "base"));
   EXPECT_NEAR(robot->total_mass(), 0.6, 1e-9);
+}
+
+// A binary STL cube of half-size h (12 triangles).
+void WriteStlCube(const std::filesystem::path& path, float h) {
+  const float v[8][3] = {{-h, -h, -h}, {-h, -h, h}, {-h, h, -h}, {-h, h, h},
+                         {h, -h, -h},  {h, -h, h},  {h, h, -h},  {h, h, h}};
+  const int f[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
+                        {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+  std::ofstream out(path, std::ios::binary);
+  const std::string header(80, '\0');
+  out.write(header.data(), header.size());
+  const uint32_t n = 12;
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  const float normal[3] = {0, 0, 0};
+  const uint16_t attr = 0;
+  for (const auto& t : f) {
+    out.write(reinterpret_cast<const char*>(normal), sizeof normal);
+    for (int k : t) out.write(reinterpret_cast<const char*>(v[k]), sizeof v[k]);
+    out.write(reinterpret_cast<const char*>(&attr), sizeof attr);
+  }
+}
+
+// A ROS-style package: urdf/ and meshes/ side by side, meshes named package://PKG/meshes/...
+// (MuJoCo 2.2.2 keeps only mesh file names, so evogait must point it at the right folder).
+TEST(Robot, UrdfMeshesInASubfolderOrAPackageAreFound) {
+  namespace fs = std::filesystem;
+  const fs::path pkg = fs::temp_directory_path() / "evogait_urdf_mesh_test";
+  fs::remove_all(pkg);
+  fs::create_directories(pkg / "urdf");
+  fs::create_directories(pkg / "meshes");
+  WriteStlCube(pkg / "meshes" / "base.stl", 0.05f);
+  WriteStlCube(pkg / "meshes" / "leg.stl", 0.01f);
+  const std::string urdf = R"(<robot name="meshbot">
+  <link name="base"><inertial><mass value="0.5"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><mesh filename="package://meshbot/meshes/base.stl"/></geometry></collision></link>
+  <link name="leg"><inertial><mass value="0.05"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><origin xyz="0 0 -0.04"/><geometry><mesh filename="../meshes/leg.stl"/></geometry></collision></link>
+  <joint name="hip" type="revolute"><parent link="base"/><child link="leg"/><origin xyz="0 0 -0.05"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="0.5" velocity="6"/></joint>
+</robot>
+)";
+  std::ofstream(pkg / "urdf" / "meshbot.urdf") << urdf;
+  const auto robot = Robot::FromModel(pkg / "urdf" / "meshbot.urdf");
+  EXPECT_EQ(robot->model()->nmesh, 2);
+  EXPECT_EQ(robot->joints().size(), 1u);
+
+  // A mesh that is not there is named with where it was looked for.
+  std::string missing = urdf;
+  missing.replace(missing.find("leg.stl"), 7, "arm.stl");
+  std::ofstream(pkg / "urdf" / "missing.urdf") << missing;
+  const std::string error = test::ErrorOf([&] { Robot::FromModel(pkg / "urdf" / "missing.urdf"); });
+  EXPECT_EQ(error, (pkg / "urdf" / "missing.urdf").string() +
+                       ": mesh '../meshes/arm.stl' not found " + "(looked for " +
+                       (pkg / "urdf" / "../meshes/arm.stl").string() + ")");
+  fs::remove_all(pkg);
 }
 
 }  // namespace
