@@ -140,4 +140,18 @@ check read-only 2 "${as[@]}" "$bin" learn "${tiny[@]}" --db "$work/ro.db" --out 
 says read-only "ro.db: cannot write the run database (read-only)"
 check read-only-resume 2 "${as[@]}" "$bin" resume 1 --db "$work/ro.db" --out "$work/ro-out/y"
 [ "$(sha256sum <"$work/ro.db")" = "$sum" ] || { echo "FAIL read-only file changed"; fail=1; }
+# A full disk (a 300 kB tmpfs, where mounting is allowed): exit 2 with one line, the database
+# still whole and its last complete generation resumable, no half-written output folder.
+mkdir -p "$work/full"
+if mount -t tmpfs -o size=300k tmpfs "$work/full" 2>/dev/null; then
+  check disk-full 2 "$bin" learn --budget 600 --set episode.duration=0.3 --workers 1 \
+    --db "$work/full/e.db" --out "$work/full-out"
+  says disk-full "e.db: disk full (database or disk is full)"
+  [ -e "$work/full-out" ] && { echo "FAIL disk-full left an output folder"; fail=1; }
+  [ "$(sqlite3 "$work/full/e.db" 'PRAGMA integrity_check')" = ok ] ||
+    { echo "FAIL disk-full database not intact"; fail=1; }
+  umount "$work/full"
+else
+  echo "skip disk-full (cannot mount a tmpfs here)"
+fi
 exit $fail
