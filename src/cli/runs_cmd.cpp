@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -32,12 +33,15 @@ void AddRuns(CLI::App& app, int& status) {
       for (const StoredRun& r : runs) j.push_back(RunJson(r));
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << fmt::format("{:>4}  {:<28} {:<10} {:<11} {:<11} {:>6} {:>9} {:>8}  {}\n", "id",
-                               "name", "robot", "gait", "optimizer", "evals", "best f", "m/s",
+      // The name column as wide as the longest name (sweep runs carry their settings).
+      size_t w = 4;
+      for (const StoredRun& r : runs) w = std::max(w, r.name.size());
+      std::cout << fmt::format("{:>4}  {:<{}} {:<10} {:<14} {:<11} {:>6} {:>9} {:>8}  {}\n", "id",
+                               "name", w, "robot", "gait", "optimizer", "evals", "best f", "m/s",
                                "status");
       for (const StoredRun& r : runs) {
         std::cout << fmt::format(
-            "{:>4}  {:<28} {:<10} {:<11} {:<11} {:>6} {:>9.4f} {:>8.3f}  {}\n", r.id, r.name,
+            "{:>4}  {:<{}} {:<10} {:<14} {:<11} {:>6} {:>9.4f} {:>8.3f}  {}\n", r.id, r.name, w,
             r.robot, r.gait, r.optimizer, r.evaluations, r.best_fitness, r.best_speed,
             StatusText(r) + (r.stop_reason.empty() ? "" : " (" + r.stop_reason + ")"));
       }
