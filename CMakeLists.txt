@@ -50,6 +50,7 @@ add_custom_command(
 # The library: every part of evogait except the command-line front end.
 add_library(evogait
   src/core/rng.cpp
+  src/core/files.cpp
   src/space/space.cpp
   src/optim/optimizer.cpp
   src/optim/registry.cpp
@@ -125,6 +126,7 @@ if(EVOGAIT_BUILD_TESTS)
   set(EVOGAIT_TESTS
     tests/alloc_counter.cpp
     tests/core/rng_test.cpp
+    tests/core/files_test.cpp
     tests/space/space_test.cpp
     tests/optim/optimizer_test.cpp
     tests/optim/conformance_test.cpp

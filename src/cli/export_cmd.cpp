@@ -12,6 +12,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "evogait/files.hpp"
 #include "evogait/store.hpp"
 #include "recorded_run.hpp"
 
@@ -19,19 +20,6 @@ namespace evogait::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-void WriteAtomically(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + ".tmp";
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  out << content;
-  out.close();
-  if (!out) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw std::invalid_argument(fmt::format("-o: cannot write '{}'", path.string()));
-  }
-  fs::rename(tmp, path);
-}
 
 std::string CsvField(const nlohmann::json& v) {
   if (v.is_null()) return "";
@@ -142,7 +130,7 @@ void AddExport(CLI::App& app, int& status) {
       if (o->output.empty()) {
         std::cout << j.dump(2) << "\n";
       } else {
-        WriteAtomically(o->output, j.dump(2) + "\n");
+        WriteFileAtomically(o->output, j.dump(2) + "\n");
         std::cerr << fmt::format("wrote {}\n", o->output);
       }
     } else {
@@ -154,8 +142,8 @@ void AddExport(CLI::App& app, int& status) {
         throw std::invalid_argument(fmt::format("-o: cannot create the folder '{}'", dir.string()));
       }
       for (nlohmann::json& i : individuals) i.erase("normalized");
-      WriteAtomically(dir / "generations.csv", Csv(generations));
-      WriteAtomically(dir / "individuals.csv", Csv(individuals));
+      WriteFileAtomically(dir / "generations.csv", Csv(generations));
+      WriteFileAtomically(dir / "individuals.csv", Csv(individuals));
       std::cerr << fmt::format("wrote {}/generations.csv, individuals.csv ({} individuals)\n",
                                dir.string(), individuals.size());
     }

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "evogait/files.hpp"
 #include "evogait/getup_task.hpp"
 #include "evogait/registry.hpp"
 #include "evogait/report.hpp"
@@ -100,22 +101,6 @@ double Sd(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += (x - m) * (x - m);
   return std::sqrt(s / (v.size() - 1));
-}
-
-// Writes through a temporary file in the same folder and renames it into place.
-void WriteAtomically(const std::filesystem::path& path, const std::string& content) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument(fmt::format("cannot write '{}'", tmp.string()));
-    out << content;
-    out.close();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::invalid_argument(fmt::format("cannot write '{}'", tmp.string()));
-    }
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace
@@ -602,13 +587,13 @@ void WriteLearnOutputs(const LearnResult& result, const LearnConfig& config,
         fmt::format("{},{},{},{},{},{},{},{:.3f}\n", r.generation, r.evaluations, r.best_fitness,
                     r.best_speed, r.generation_best, r.generation_mean, r.generation_sd, r.wall_s);
   }
-  WriteAtomically(fs::path(dir) / "best.json", best.dump(2) + "\n");
-  WriteAtomically(fs::path(dir) / "gait_cycle.csv", csv);
-  WriteAtomically(fs::path(dir) / "generations.csv", log);
+  WriteFileAtomically(fs::path(dir) / "best.json", best.dump(2) + "\n");
+  WriteFileAtomically(fs::path(dir) / "gait_cycle.csv", csv);
+  WriteFileAtomically(fs::path(dir) / "generations.csv", log);
   // Everything the report and the video need, the robot's model text included (issue #5).
   const std::string name = fs::path(dir).lexically_normal().filename().string();
-  WriteAtomically(fs::path(dir) / "run.json",
-                  ReportRunToJson(ReportRunFromResult(result, name)).dump() + "\n");
+  WriteFileAtomically(fs::path(dir) / "run.json",
+                      ReportRunToJson(ReportRunFromResult(result, name)).dump() + "\n");
 }
 
 }  // namespace evogait
