@@ -16,6 +16,8 @@ typedef struct mjModel_ mjModel;
 
 namespace evogait {
 
+class RunStore;
+
 // One run as the report and the video see it: what `evogait learn` wrote into its output folder
 // (run.json), or what the run database holds (issue #4 fills the same struct from a RUN id).
 struct ReportRun {
@@ -40,6 +42,12 @@ ReportRun ReportRunFromJson(const nlohmann::json& j, const std::string& where);
 // Reads DIR/run.json, written by `evogait learn --out DIR`. Throws std::invalid_argument naming
 // the folder or file when it is not a learn output folder.
 ReportRun LoadReportRun(const std::string& dir);
+// A run of the database (`evogait report 7`, `evogait video 7 --rank 2`): its configuration,
+// summary, generation log and robot texts as recorded, and its `rank`-th best individual (1: the
+// best) as best_genome and best. A run not finished (killed, or still running) gets a summary
+// made from its counters so far. Named "run 7" (with its name: "run 7 (tiny sigma0=0.05)").
+// Throws the store's std::invalid_argument for an unknown id or a rank beyond the individuals.
+ReportRun LoadReportRun(const RunStore& store, int64_t run_id, int64_t rank = 1);
 
 // The best individual walked again, recorded.
 struct Replay {
@@ -75,12 +83,15 @@ nlohmann::json BodyPosesJson(const mjModel* model, const Trajectory& trajectory)
 nlohmann::json ReplaySeriesJson(const Robot& robot, const Trajectory& trajectory);
 
 // The data the viewer reads: {"generator", "runs": [{"name", "config", "summary", "best",
-// "parameters", "log", "replay"}], "sweep": null}.
-nlohmann::json ReportData(const std::vector<ReportRun>& runs);
+// "parameters", "log", "replay"}], "sweep"}; "sweep" is the sweep's table as given
+// ({"title", "caption", "columns": [...], "rows": [[...], ...]}, see Seed002TableJson) or null.
+nlohmann::json ReportData(const std::vector<ReportRun>& runs,
+                          const nlohmann::json& sweep = nullptr);
 // One self-contained HTML page (the viewer bundle and the data inlined; nothing fetched).
-std::string ReportHtml(const std::vector<ReportRun>& runs);
-// Writes ReportHtml(runs) to `path` through a temporary file renamed into place.
-void WriteReport(const std::vector<ReportRun>& runs, const std::string& path);
+std::string ReportHtml(const std::vector<ReportRun>& runs, const nlohmann::json& sweep = nullptr);
+// Writes ReportHtml(runs, sweep) to `path` through a temporary file renamed into place.
+void WriteReport(const std::vector<ReportRun>& runs, const std::string& path,
+                 const nlohmann::json& sweep = nullptr);
 
 // The viewer bundle built from web/ at build time (bytes, no terminating zero counted).
 std::string_view ViewerBundle();

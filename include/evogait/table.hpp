@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,9 @@ Seed002Row Seed002RowOf(const RunStore& store, int64_t run_id, double target);
 // The table, rows in the order given. N/A where the target was never reached (as seed 002
 // prints it), '-' where a column does not apply.
 std::string Seed002Table(const std::vector<Seed002Row>& rows, double target, TableFormat format);
+// The same table for the HTML report's viewer: {"columns": [...], "rows": [[...], ...],
+// "caption"}, the markdown table's cells with the run id and seed in front.
+nlohmann::json Seed002TableJson(const std::vector<Seed002Row>& rows, double target);
 
 // Best, worst, average and SD of one quantity over a group's runs (seed 000 Tables 3 and 4).
 struct Summary4 {

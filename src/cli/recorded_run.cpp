@@ -1,16 +1,17 @@
 #include "recorded_run.hpp"
 
-#include "evogait/report.hpp"
-
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+
+#include "evogait/report.hpp"
 
 namespace evogait::cli {
 namespace {
@@ -187,6 +188,18 @@ int WriteRunOutputs(const RecordedRun& run, const LearnConfig& config, const std
   }
   if (json) std::cout << summary.dump(2) << "\n";
   return interrupted ? 130 : 0;
+}
+
+bool IsRunFolder(const std::string& arg) {
+  if (std::filesystem::is_directory(arg)) return true;
+  const bool id_like = !arg.empty() && std::all_of(arg.begin(), arg.end(), [](char c) {
+    return (c >= '0' && c <= '9') || c == '-';
+  });
+  if (!id_like) {
+    throw std::invalid_argument(fmt::format(
+        "'{}' is neither a run id (7, 3-8) nor an output folder of evogait learn", arg));
+  }
+  return false;
 }
 
 }  // namespace evogait::cli

@@ -44,6 +44,11 @@ RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::s
 int WriteRunOutputs(const RecordedRun& run, const LearnConfig& config, const std::string& out,
                     bool json, bool video = false);
 
+// A RUN argument of report and video: true for an output folder of learn (any folder: it is
+// checked when read), false for run ids ("7", "3-8"); throws "'X' is neither a run id (7, 3-8)
+// nor an output folder of evogait learn" for anything else.
+bool IsRunFolder(const std::string& arg);
+
 // Refuses an unusable output folder before spending a minute learning.
 void CheckOutFolder(const std::string& out);
 

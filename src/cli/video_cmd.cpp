@@ -1,5 +1,5 @@
-// `evogait video OUT -o best.mp4`: the best individual rendered offscreen by MuJoCo, encoded by
-// ffmpeg.
+// `evogait video RUN -o best.mp4 [--rank K]`: a run's best (or K-th best) individual rendered
+// offscreen by MuJoCo, encoded by ffmpeg. RUN: a run id of the database or a learn output folder.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -12,6 +12,8 @@
 
 #include "commands.hpp"
 #include "evogait/report.hpp"
+#include "evogait/store.hpp"
+#include "recorded_run.hpp"
 
 namespace evogait::cli {
 
@@ -30,6 +32,8 @@ void AddVideo(CLI::App& app, int& status) {
   struct Options {
     std::string run;
     std::string out;
+    std::string db = kDefaultDbFile;
+    int64_t rank = 1;
     double seconds = 0;
     double fps = 0;
     std::string size;
@@ -39,10 +43,17 @@ void AddVideo(CLI::App& app, int& status) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "video",
-      "Render the best individual of a run walking, with MuJoCo's renderer offscreen (EGL, no X "
-      "server) and a camera tracking the torso, into an H.264 MP4 (or an animated GIF with "
-      "--gif) through ffmpeg. Falls are shown: the replay does not stop at one.");
-  cmd->add_option("run", o->run, "Output folder of evogait learn (--out)")->required();
+      "Render the best individual of a run (or with --rank K its K-th best) walking, with "
+      "MuJoCo's renderer offscreen (EGL, no X server) and a camera tracking the torso, into an "
+      "H.264 MP4 (or an animated GIF with --gif) through ffmpeg. Falls are shown: the replay "
+      "does not stop at one. RUN is a run id of the database or an output folder of evogait "
+      "learn (which keeps only the best individual).");
+  cmd->add_option("run", o->run, "Run id, or output folder of evogait learn (--out)")->required();
+  AddDbOption(*cmd, o->db);
+  cmd->add_option("--rank", o->rank,
+                  "The K-th best individual of the run (1: the best; ties: the earliest); needs "
+                  "a run id")
+      ->capture_default_str();
   cmd->add_option("-o,--out", o->out,
                   "The file to write (default best.mp4, or best.gif with --gif)");
   cmd->add_option("--seconds", o->seconds, "Length in seconds (default: the run's episode)");
@@ -77,7 +88,21 @@ void AddVideo(CLI::App& app, int& status) {
       throw std::invalid_argument(
           fmt::format("--out: folder '{}' does not exist", p.parent_path().string()));
     }
-    const ReportRun run = LoadReportRun(o->run);
+    if (o->rank < 1)
+      throw std::invalid_argument(fmt::format("--rank must be >= 1, got {}", o->rank));
+    ReportRun run;
+    if (IsRunFolder(o->run)) {
+      if (o->rank != 1) {
+        throw std::invalid_argument(fmt::format(
+            "--rank {}: '{}' is an output folder, which keeps only the best individual (give a "
+            "run id)",
+            o->rank, o->run));
+      }
+      run = LoadReportRun(o->run);
+    } else {
+      const RunStore store(o->db, RunStore::Mode::kExisting);
+      run = LoadReportRun(store, RunStore::ParseRunId(o->run), o->rank);
+    }
     const VideoStats stats = RenderVideo(run, v, out);
     std::cerr << fmt::format(
         "wrote {} ({} frames, {}x{}; rendered {:.1f} frames/s, {:.1f} s in all)\n", out,

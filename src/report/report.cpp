@@ -14,6 +14,7 @@
 
 #include "evogait/fitness.hpp"
 #include "evogait/gait.hpp"
+#include "evogait/store.hpp"
 #include "evogait/version.hpp"
 #include "report_internal.hpp"
 
@@ -209,6 +210,46 @@ ReportRun LoadReportRun(const std::string& dir) {
   return run;
 }
 
+ReportRun LoadReportRun(const RunStore& store, int64_t run_id, int64_t rank) {
+  const StoredRun stored = store.Load(run_id);
+  const StoredIndividual best = store.IndividualByRank(run_id, rank);
+  ReportRun run;
+  run.name = stored.name.empty() ? fmt::format("run {}", run_id)
+                                 : fmt::format("run {} ({})", run_id, stored.name);
+  if (rank != 1) run.name += fmt::format(" rank {}", rank);
+  run.config = stored.config;
+  run.log = store.Generations(run_id);
+  run.parameter_names = stored.parameter_names;
+  run.best_genome = best.genome;
+  run.best = {{"fitness", best.fitness}, {"flags", best.flags.ToJson()}, {"metrics", best.metrics}};
+  run.model_text = stored.model_text;
+  run.toml_text = stored.toml_text;
+  if (stored.summary.is_object()) {
+    run.summary = stored.summary;
+  } else {
+    // Killed or still running: what its counters say so far, LearnResult::Summary()'s keys.
+    const StoredIndividual top = rank == 1 ? best : store.IndividualByRank(run_id, 1);
+    const Metrics m = Metrics::FromJson(top.metrics);
+    run.summary = {{"best_fitness", top.fitness},
+                   {"best_speed_mps", m.mean_speed},
+                   {"fell", m.fell},
+                   {"stood_up", m.stood_up},
+                   {"time_to_stand_s", m.time_to_stand},
+                   {"non_foot_contact", m.non_foot_contact},
+                   {"evaluations", stored.evaluations},
+                   {"episodes", stored.episodes},
+                   {"wall_s", stored.wall_s},
+                   {"stop_reason", stored.stop_reason.empty() ? stored.status : stored.stop_reason},
+                   {"robot", stored.robot},
+                   {"gait", stored.gait},
+                   {"optimizer", stored.optimizer},
+                   {"fitness", stored.fitness}};
+  }
+  run.summary["run_id"] = run_id;
+  if (rank != 1) run.summary["rank"] = rank;
+  return run;
+}
+
 Replay ReplayBest(const ReportRun& run, const ReplaySettings& settings) {
   const nlohmann::json& c = run.config;
   const std::string where = "run '" + run.name + "'";
@@ -363,7 +404,7 @@ nlohmann::json ReplaySeriesJson(const Robot& robot, const Trajectory& trajectory
           {"joints", joints}};
 }
 
-nlohmann::json ReportData(const std::vector<ReportRun>& runs) {
+nlohmann::json ReportData(const std::vector<ReportRun>& runs, const nlohmann::json& sweep) {
   nlohmann::json out_runs = nlohmann::json::array();
   for (const ReportRun& run : runs) {
     nlohmann::json log = {{"generation", nlohmann::json::array()},
@@ -402,14 +443,12 @@ nlohmann::json ReportData(const std::vector<ReportRun>& runs) {
                         {"log", log},
                         {"replay", r}});
   }
-  // "sweep": the hook for a sweep's table (issue #7's sweeps fill it).
-  return {
-      {"generator", fmt::format("evogait {}", kVersion)}, {"runs", out_runs}, {"sweep", nullptr}};
+  return {{"generator", fmt::format("evogait {}", kVersion)}, {"runs", out_runs}, {"sweep", sweep}};
 }
 
-std::string ReportHtml(const std::vector<ReportRun>& runs) {
+std::string ReportHtml(const std::vector<ReportRun>& runs, const nlohmann::json& sweep) {
   if (runs.empty()) throw std::invalid_argument("report: no run given");
-  std::string data = ReportData(runs).dump();
+  std::string data = ReportData(runs, sweep).dump();
   // Inside <script> only "</" could end the element early; "<\/" is the same JSON string.
   std::string safe;
   safe.reserve(data.size());
@@ -448,8 +487,9 @@ std::string ReportHtml(const std::vector<ReportRun>& runs) {
   return html;
 }
 
-void WriteReport(const std::vector<ReportRun>& runs, const std::string& path) {
-  report_internal::WriteAtomically(path, ReportHtml(runs));
+void WriteReport(const std::vector<ReportRun>& runs, const std::string& path,
+                 const nlohmann::json& sweep) {
+  report_internal::WriteAtomically(path, ReportHtml(runs, sweep));
 }
 
 }  // namespace evogait

@@ -251,6 +251,26 @@ std::string Seed002Table(const std::vector<Seed002Row>& rows, double target, Tab
   return out;
 }
 
+nlohmann::json Seed002TableJson(const std::vector<Seed002Row>& rows, double target) {
+  nlohmann::json body = nlohmann::json::array();
+  for (const Seed002Row& r : rows) {
+    body.push_back({r.run_id, r.seed, r.sigma0 ? Sigma(*r.sigma0) : "-",
+                    r.lambda ? std::to_string(*r.lambda) : "-", r.mu ? std::to_string(*r.mu) : "-",
+                    r.best ? fmt::format("{}{:.3f}", r.crawling ? "*" : "", *r.best) : "-",
+                    r.individuals,
+                    r.individuals_to_target ? std::to_string(*r.individuals_to_target) : "N/A"});
+  }
+  return {{"columns",
+           {"run", "seed", "σ0", "λ", "μ", "Best f", "# Individuals",
+            fmt::format("# Individuals for f ≥ {:g}", target)}},
+          {"rows", body},
+          {"caption", fmt::format("Seed 002 Appendix F. Best f: the best fitness of the last "
+                                  "generation; * its individual was crawling. Individuals for f "
+                                  "≥ {:g}: evaluations until the generation that reached it "
+                                  "(N/A: never).",
+                                  target)}};
+}
+
 Summary4 Summarize(const std::vector<double>& v) {
   Summary4 s;
   s.best = *std::min_element(v.begin(), v.end());

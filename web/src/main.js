@@ -113,10 +113,12 @@ function main() {
   main.append(runs);
 
   if (data.sweep && Array.isArray(data.sweep.columns)) {
-    // The hook for sweeps: {"columns": [...], "rows": [[...], ...]}.
+    // A sweep's table: {"title", "caption", "columns": [...], "rows": [[...], ...]}.
     const t = h('table', { class: 'sweep' }, h('tr', {}, ...data.sweep.columns.map((c) => h('th', {}, c))));
     for (const row of data.sweep.rows ?? []) t.append(h('tr', {}, ...row.map((v) => h('td', {}, fmt(v)))));
-    main.append(h('section', { id: 'sweep' }, h('h2', {}, 'Sweep'), t));
+    const box = h('section', { id: 'sweep' }, h('h2', {}, data.sweep.title ? `Sweep: ${data.sweep.title}` : 'Sweep'), t);
+    if (data.sweep.caption) box.append(h('p', { class: 'caption' }, data.sweep.caption));
+    main.append(box);
   }
 
   const curves = h('section', { id: 'learning' }, h('h2', {}, 'Learning curves'));
