@@ -2,6 +2,7 @@
 // buffer of a surfaceless EGL context (no X server), frames piped to ffmpeg.
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
+#include <GL/gl.h>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
@@ -12,10 +13,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "evogait/report.hpp"
@@ -187,6 +191,62 @@ class Encoder {
   int fd_ = -1;
 };
 
+// Frames go to ffmpeg from a thread of their own, so that rendering the next frame overlaps
+// writing this one (the pipe holds 64 KiB, a 640x480 frame 900 KiB: a write blocks until ffmpeg
+// has read most of it).
+class FrameWriter {
+ public:
+  FrameWriter(Encoder& encoder, size_t bytes) : encoder_(encoder), pending_(bytes) {
+    thread_ = std::thread([this] { Loop(); });
+  }
+  ~FrameWriter() { Close(); }
+  // Waits for the previous frame to be written, then takes `frame` (swapped with a free
+  // buffer of the same size). False once ffmpeg stopped reading.
+  bool Put(std::vector<unsigned char>& frame) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait(lock, [this] { return !full_; });
+    if (failed_) return false;
+    pending_.swap(frame);
+    full_ = true;
+    ready_.notify_all();
+    return true;
+  }
+  // Writes what is left and stops the thread; false when a write failed.
+  bool Close() {
+    if (!thread_.joinable()) return !failed_;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      ready_.wait(lock, [this] { return !full_; });
+      done_ = true;
+      ready_.notify_all();
+    }
+    thread_.join();
+    return !failed_;
+  }
+
+ private:
+  void Loop() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      ready_.wait(lock, [this] { return full_ || done_; });
+      if (!full_) return;
+      lock.unlock();
+      const bool ok = failed_ || encoder_.Write(pending_.data(), pending_.size());
+      lock.lock();
+      if (!ok) failed_ = true;
+      full_ = false;
+      ready_.notify_all();
+    }
+  }
+
+  Encoder& encoder_;
+  std::vector<unsigned char> pending_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  bool full_ = false, done_ = false, failed_ = false;
+  std::thread thread_;
+};
+
 struct ModelCopy {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
 };
@@ -269,8 +329,17 @@ VideoStats RenderVideo(const ReportRun& run, const VideoOptions& options, const 
   if (!m) throw std::runtime_error("video: MuJoCo could not copy the model");
   m->vis.global.offwidth = options.width;
   m->vis.global.offheight = options.height;
-  // Multisampling costs most of the time in a software rasterizer; 2 samples keep edges smooth.
-  m->vis.quality.offsamples = 2;
+  // Under Mesa's software rasterizers (llvmpipe here) resolving a multisampled buffer and a
+  // 4096-pixel shadow map took most of a frame: measured at 640x480, 2 samples and 4096 ran
+  // 10-11 frames/s, no multisampling with a 2048 shadow map 24-35 (bench/report_bench.sh).
+  // H.264 softens the edges; the shadows look the same at this size. A GPU keeps MuJoCo's own.
+  const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string gl = renderer ? renderer : "";
+  if (gl.find("llvmpipe") != std::string::npos || gl.find("softpipe") != std::string::npos ||
+      gl.find("Software") != std::string::npos) {
+    m->vis.quality.offsamples = 0;
+    m->vis.quality.shadowsize = std::min(m->vis.quality.shadowsize, 2048);
+  }
   std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m.get()), mj_deleteData);
   if (!d) throw std::runtime_error("video: MuJoCo could not allocate mjData");
 
@@ -316,6 +385,7 @@ VideoStats RenderVideo(const ReportRun& run, const VideoOptions& options, const 
   bool written = true;
   {
     Encoder encoder(ffmpeg, options, fps, tmp);
+    FrameWriter writer(encoder, rgb.size());
     double look_z = 0;
     for (size_t f = 0; f < frames && written; ++f) {
       const Clock::time_point t0 = Clock::now();
@@ -332,9 +402,10 @@ VideoStats RenderVideo(const ReportRun& run, const VideoOptions& options, const 
       mjr_render(viewport, &scene, &context);
       mjr_readPixels(rgb.data(), nullptr, viewport, &context);
       stats.render_s += std::chrono::duration<double>(Clock::now() - t0).count();
-      written = encoder.Write(rgb.data(), rgb.size());
+      written = writer.Put(rgb);
       ++stats.frames;
     }
+    written = writer.Close() && written;
     status = encoder.Finish();
   }
   sigaction(SIGPIPE, &previous, nullptr);
