@@ -64,8 +64,8 @@ void AddVideo(CLI::App& app, int& status) {
                   "25 at 50 Hz; nearest 15 for GIF)");
   cmd->add_flag("--gif", o->gif, "A small animated GIF (ffmpeg palettegen/paletteuse)");
   cmd->add_flag("--json", o->json,
-                "Print {\"path\", \"frames\", \"fps\", \"width\", \"height\", \"render_fps\", "
-                "\"total_s\"} on stdout");
+                "Print {\"path\", \"frames\", \"fps\", \"width\", \"height\", \"rank\", "
+                "\"fitness\" (the individual's), \"render_fps\", \"total_s\"} on stdout");
   cmd->callback([o, cmd, &status] {
     VideoOptions v;
     v.gif = o->gif;
@@ -113,6 +113,8 @@ void AddVideo(CLI::App& app, int& status) {
                                   {"fps", stats.fps},
                                   {"width", v.width},
                                   {"height", v.height},
+                                  {"rank", o->rank},
+                                  {"fitness", run.best.at("fitness")},
                                   {"render_fps", stats.render_fps()},
                                   {"total_s", stats.total_s}}
                        .dump(2)
