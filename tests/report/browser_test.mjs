@@ -103,7 +103,7 @@ try {
   for (let run = 0; run < runs; run++) {
     if (run > 0) {
       await page.selectOption('#run-select', String(run));
-      await page.waitForTimeout(300);
+      await page.waitForFunction(() => window.evogaitReady === true, null, { timeout: 30000 });
     }
     const curves = await collect(run);
     runs = curves.runs;
@@ -116,7 +116,7 @@ try {
   }
   if (runs > 1) {
     await page.selectOption('#run-select', '0');
-    await page.waitForTimeout(300);
+    await page.waitForFunction(() => window.evogaitReady === true, null, { timeout: 30000 });
   }
 
   // The other x axis: wall time.

@@ -102,6 +102,7 @@ function main() {
   style.textContent = CSS;
   document.head.appendChild(style);
   const data = JSON.parse(document.getElementById('evogait-data').textContent);
+  performance.mark('evogait-parsed');
   const app = document.getElementById('app');
   app.append(h('header', {}, h('h1', {}, 'evogait report: ' + data.runs.map((r) => r.name).join(', ')),
     h('div', { class: 'gen' }, data.generator)));
@@ -139,6 +140,7 @@ function main() {
   bEval.addEventListener('click', () => setAxis('evaluations'));
   bWall.addEventListener('click', () => setAxis('wall'));
   main.append(curves);
+  performance.mark('evogait-curves');
 
   const best = h('section', { id: 'best' }, h('h2', {}, 'Best individual'));
   main.append(best);
@@ -161,17 +163,27 @@ function main() {
     const replayBox = h('div');
     body.append(replayBox);
     const charts = seriesCharts(run, i, cursors);
-    if (view) view.dispose?.();
-    try {
-      view = new ReplayView(replayBox, run.replay, (t) => { for (const c of cursors) c.setCursor(t); });
-    } catch (e) {
-      replayBox.append(h('p', { class: 'warn' }, `3-D replay unavailable: ${e.message}`));
-    }
     body.append(charts);
+    if (view) view.dispose?.();
+    view = null;
+    // The 3-D view after the page's first paint, so the text and curves show at once while
+    // WebGL (software in headless chromium) sets up. Ready once it has drawn its first frame.
+    const shown = ++generation;
+    window.evogaitReady = false;
+    const ready = () => { performance.mark('evogait-ready'); window.evogaitReady = true; };
+    requestAnimationFrame(() => setTimeout(() => {
+      if (shown !== generation) return;  // another run was chosen meanwhile
+      try {
+        view = new ReplayView(replayBox, run.replay, (t) => { for (const c of cursors) c.setCursor(t); }, ready);
+      } catch (e) {
+        replayBox.append(h('p', { class: 'warn' }, `3-D replay unavailable: ${e.message}`));
+        ready();
+      }
+    }, 0));
   };
+  let generation = 0;
   show(0);
   if (select) select.addEventListener('change', () => show(Number(select.value)));
-  window.evogaitReady = true;
 }
 
 main();

@@ -40,7 +40,9 @@ function geometryOf(g, meshes) {
 }
 
 export class ReplayView {
-  constructor(container, replay, onTime) {
+  // onFirstFrame: called once the first frame is drawn.
+  constructor(container, replay, onTime, onFirstFrame = null) {
+    this.onFirstFrame = onFirstFrame;
     this.replay = replay;
     this.onTime = onTime;
     this.nb = replay.bodies.length;
@@ -88,8 +90,9 @@ export class ReplayView {
       const geo = geometryOf(g, replay.meshes);
       if (!geo) continue;
       const [r, gr, b, alpha] = g.rgba;
-      const mat = new THREE.MeshStandardMaterial({ color: new THREE.Color(r, gr, b), roughness: 0.7,
-        metalness: 0.05, transparent: alpha < 1, opacity: alpha, side: g.type === 'plane' ? THREE.DoubleSide : THREE.FrontSide });
+      // Lambert, not the physically based MeshStandardMaterial: under software WebGL
+      // (SwiftShader) compiling the PBR shaders held up the page's first paint by about a second.
+      const mat = new THREE.MeshLambertMaterial({ color: new THREE.Color(r, gr, b), transparent: alpha < 1, opacity: alpha, side: g.type === 'plane' ? THREE.DoubleSide : THREE.FrontSide });
       if (g.type === 'plane') {
         mat.map = tex.clone();
         mat.map.needsUpdate = true;
@@ -123,6 +126,7 @@ export class ReplayView {
       }
       this.last = now;
       this.renderer.render(this.scene, this.camera);
+      if (this.onFirstFrame) { const f = this.onFirstFrame; this.onFirstFrame = null; f(); }
       requestAnimationFrame(loop);
     };
     requestAnimationFrame(loop);
