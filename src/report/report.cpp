@@ -12,11 +12,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "evogait/files.hpp"
 #include "evogait/fitness.hpp"
 #include "evogait/gait.hpp"
 #include "evogait/store.hpp"
 #include "evogait/version.hpp"
-#include "report_internal.hpp"
 
 namespace evogait {
 namespace {
@@ -99,30 +99,6 @@ const char* GeomTypeName(int type) {
 double Wrap(double a) { return std::remainder(a, 2 * M_PI); }
 
 }  // namespace
-
-namespace report_internal {
-
-void WriteAtomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument(fmt::format("cannot write '{}'", tmp));
-    out << content;
-    out.close();
-    if (!out) {
-      std::filesystem::remove(tmp);
-      throw std::invalid_argument(fmt::format("cannot write '{}'", tmp));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::invalid_argument(fmt::format("cannot write '{}': {}", path, ec.message()));
-  }
-}
-
-}  // namespace report_internal
 
 ReportRun ReportRunFromResult(const LearnResult& result, const std::string& name) {
   ReportRun run;
@@ -489,7 +465,7 @@ std::string ReportHtml(const std::vector<ReportRun>& runs, const nlohmann::json&
 
 void WriteReport(const std::vector<ReportRun>& runs, const std::string& path,
                  const nlohmann::json& sweep) {
-  report_internal::WriteAtomically(path, ReportHtml(runs, sweep));
+  WriteFileAtomically(path, ReportHtml(runs, sweep));
 }
 
 }  // namespace evogait
