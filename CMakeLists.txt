@@ -80,6 +80,7 @@ add_library(evogait
   src/store/sweep.cpp
   src/store/table.cpp
   src/eval/getup_task.cpp
+  src/eval/live.cpp
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
@@ -114,6 +115,7 @@ add_executable(evogait_cli
   src/cli/video_cmd.cpp
   src/cli/bench_cmd.cpp
   src/cli/bench_getup_cmd.cpp
+  src/cli/live_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)
 target_link_libraries(evogait_cli PRIVATE evogait evogait_bench CLI11::CLI11 fmt::fmt)
@@ -156,6 +158,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/store/sweep_test.cpp
     tests/store/table_test.cpp
     tests/eval/getup_task_test.cpp
+    tests/eval/live_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt

@@ -32,6 +32,15 @@ struct EpisodeSettings {
   // (an impulse; zero: none).
   std::array<double, 3> push{};
   double push_time = 0;
+  // Live mode (issue #6): go on from the state this Episode's simulation is in (where the
+  // previous Run left it) instead of resetting: no placing, no settle, the servos start from
+  // the targets they were last given, and forward is the torso's heading at the start.
+  bool from_current = false;
+  // End once the torso has moved this far forward, m (0: no such end; seed 003's 2.5 m
+  // trials). Such a segment's trial_speed is its distance over the time it took.
+  double stop_distance = 0;
+  // End once the robot has stood (Robot::getup(): height, tilt) for getup.hold s.
+  bool stop_on_stand = false;
 };
 
 // Randomized physics for robust evaluation (seed 002, Algorithm 1). Each episode draws its own
@@ -134,6 +143,14 @@ class Episode {
               Trajectory* trajectory = nullptr);
 
   const Robot& robot() const { return *robot_; }
+
+  // The simulation's state, exactly (qpos, qvel, act, ctrl, qacc_warmstart, time): what a live
+  // session's checkpoint holds, so that a resumed session goes on bit for bit.
+  nlohmann::json SaveState() const;
+  // Throws std::invalid_argument when the sizes do not fit this robot's model.
+  void RestoreState(const nlohmann::json& state);
+  // The torso's world position now.
+  std::array<double, 3> TorsoPosition() const;
 
  private:
   struct Impl;

@@ -28,6 +28,9 @@ struct Evaluation {
   // The episode the fitness came from (the worst one for Algorithm 1).
   Metrics metrics;
   int episodes = 0;
+  // Live mode (live.hpp): the trial's falls, get-ups and effort; null otherwise. The run store
+  // keeps it with the metrics, under "live".
+  nlohmann::json live;
 };
 
 // Evaluates generations on a pool of worker threads, each with its own Episode (one mjData)

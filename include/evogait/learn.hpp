@@ -9,6 +9,7 @@
 
 #include "evogait/episode.hpp"
 #include "evogait/evaluator.hpp"
+#include "evogait/live.hpp"
 #include "evogait/optimizer.hpp"
 
 namespace evogait {
@@ -40,6 +41,8 @@ struct LearnConfig {
   std::vector<std::string> initial_names;
   int64_t init_from = 0;  // the run it came from (recorded; 0: none)
   bool episode_settle_set = false;    // --set episode.settle given: the task's default yields
+  // `evogait live`: the candidates walk one after another on one robot that is never reset.
+  LiveSettings live;
 
   // Sized so that the default run takes about a minute on a 2-core machine.
   static constexpr int64_t kDefaultBudget = 1800;
@@ -83,6 +86,7 @@ struct LearnResult {
   std::vector<std::string> stop_reasons;
   std::vector<GenerationReport> log;
   nlohmann::json config;
+  nlohmann::json live;  // LiveSession::Report() of a live run; null otherwise
   // The loaded robot and gait, so that outputs need not load them again.
   std::shared_ptr<const Robot> robot_model;
   std::shared_ptr<const Gait> gait_model;
@@ -99,6 +103,7 @@ struct LearnLoopState {
   Evaluation best;     // metrics as Metrics::ToJson() carries them
   int64_t evaluations = 0, episodes = 0, unstable = 0;
   double wall_s = 0;  // accumulated over every process that worked on the run
+  nlohmann::json live;  // a live run's LiveSession::State(): the simulation and its counters
 
   nlohmann::json ToJson() const;
   static LearnLoopState FromJson(const nlohmann::json& j);

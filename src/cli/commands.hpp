@@ -20,5 +20,6 @@ void AddTable(CLI::App& app, int& status);
 void AddBenchOptimizers(CLI::App& bench, int& status);
 void AddBenchThroughput(CLI::App& bench, int& status);
 void AddBenchGetup(CLI::App& bench, int& status);
+void AddLive(CLI::App& app, int& status);
 
 }  // namespace evogait::cli

@@ -1,5 +1,7 @@
 #include "recorded_run.hpp"
 
+#include "evogait/live.hpp"
+
 #include "evogait/report.hpp"
 
 #include <fmt/format.h>
@@ -162,6 +164,9 @@ int WriteRunOutputs(const RecordedRun& run, const LearnConfig& config, const std
                                  ? fmt::format("stood up {:.2f} s after the motion began",
                                                result.best.metrics.time_to_stand)
                                  : std::string("did not stand up"));
+  }
+  if (!result.live.is_null()) {
+    for (const std::string& line : LiveReportLines(result.live)) std::cerr << line << "\n";
   }
   if (run.run_id != 0) {
     std::cerr << fmt::format(

@@ -235,7 +235,7 @@ void LearnConfig::LoadToml(const std::string& path) {
 }
 
 nlohmann::json LearnConfig::ToJson() const {
-  return {{"robot", robot},
+  nlohmann::json j = {{"robot", robot},
           {"model", model},
           {"task", task},
           {"gait", gait},
@@ -259,6 +259,8 @@ nlohmann::json LearnConfig::ToJson() const {
           {"initial_genome", initial_genome},
           {"initial_names", initial_names},
           {"init_from", init_from}};
+  if (live.enabled) j["live"] = live.ToJson();
+  return j;
 }
 
 LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
@@ -288,11 +290,12 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
   c.initial_genome = j.value("initial_genome", Genome{});
   c.initial_names = j.value("initial_names", std::vector<std::string>{});
   c.init_from = j.value("init_from", int64_t{0});
+  if (j.contains("live")) c.live = LiveSettings::FromJson(j.at("live"));
   return c;
 }
 
 nlohmann::json LearnResult::Summary() const {
-  return {{"best_fitness", best.fitness},
+  nlohmann::json j = {{"best_fitness", best.fitness},
           {"best_speed_mps", best.metrics.mean_speed},
           {"fell", best.metrics.fell},
           {"stood_up", best.metrics.stood_up},
@@ -307,6 +310,8 @@ nlohmann::json LearnResult::Summary() const {
           {"gait", gait},
           {"optimizer", optimizer},
           {"fitness", fitness}};
+  if (!live.is_null()) j["live"] = live;
+  return j;
 }
 
 namespace {
@@ -330,13 +335,15 @@ Evaluation EvaluationFromJson(const nlohmann::json& j) {
 }  // namespace
 
 nlohmann::json LearnLoopState::ToJson() const {
-  return {{"have_best", have_best},
+  nlohmann::json j = {{"have_best", have_best},
           {"best_genome", best_genome},
           {"best", EvaluationToJson(best)},
           {"evaluations", evaluations},
           {"episodes", episodes},
           {"unstable", unstable},
           {"wall_s", wall_s}};
+  if (!live.is_null()) j["live"] = live;
+  return j;
 }
 
 LearnLoopState LearnLoopState::FromJson(const nlohmann::json& j) {
@@ -348,6 +355,7 @@ LearnLoopState LearnLoopState::FromJson(const nlohmann::json& j) {
   s.episodes = j.at("episodes").get<int64_t>();
   s.unstable = j.at("unstable").get<int64_t>();
   s.wall_s = j.at("wall_s").get<double>();
+  if (j.contains("live")) s.live = j.at("live");
   return s;
 }
 
@@ -448,7 +456,14 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
   const SearchSpace unit = space.Normalized();
   std::unique_ptr<Optimizer> optimizer =
       MakeOptimizer(result.optimizer, unit, config.seed, setup.optimizer_settings);
-  Evaluator evaluator(setup.task, config.workers, config.seed);
+  // A live run has one robot: no worker pool, the candidates walk one after another.
+  std::unique_ptr<LiveSession> live;
+  std::unique_ptr<Evaluator> evaluator;
+  if (config.live.enabled) {
+    live = std::make_unique<LiveSession>(setup.task, config.live);
+  } else {
+    evaluator = std::make_unique<Evaluator>(setup.task, config.workers, config.seed);
+  }
 
   result.config = config.ToJson();
   result.config["resolved"] = {{"robot", result.robot},
@@ -457,7 +472,7 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
                                {"fitness", result.fitness},
                                {"budget", budget},
                                {"episode_s", setup.task.episode.duration},
-                               {"workers", evaluator.workers()},
+                               {"workers", live ? 1 : evaluator->workers()},
                                {"optimizer_settings", optimizer->settings()},
                                {"fitness_settings", setup.task.fitness->settings()},
                                {"space", space.ToJson()},
@@ -469,6 +484,12 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
     optimizer->Restore(resume->optimizer_state);
     loop = resume->loop;
     result.log = resume->log;
+    if (live) {
+      if (loop.live.is_null()) {
+        throw std::invalid_argument("resume: the live run's checkpoint holds no simulation state");
+      }
+      live->Restore(loop.live);
+    }
   }
   // Wall time accumulates over the processes that worked on the run.
   const double wall_before = loop.wall_s;
@@ -479,6 +500,9 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
     std::vector<std::string> stop = optimizer->Stop();
     if (loop.evaluations >= budget) stop.push_back("Budget");
     if (config.time_limit > 0 && wall_s >= config.time_limit) stop.push_back("TimeLimit");
+    if (live && config.live.sim_time > 0 && live->counters().sim_time_s >= config.live.sim_time) {
+      stop.push_back("SimTime");
+    }
     return stop;
   };
   if (hooks.start) hooks.start(result);
@@ -492,7 +516,8 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
     std::vector<Genome> genomes;
     genomes.reserve(asked.size());
     for (const Genome& g : asked) genomes.push_back(space.Denormalize(g));
-    const std::vector<Evaluation> evals = evaluator.Evaluate(genomes, optimizer->generation());
+    const std::vector<Evaluation> evals =
+        live ? live->Evaluate(genomes) : evaluator->Evaluate(genomes, optimizer->generation());
     std::vector<double> fitness;
     fitness.reserve(evals.size());
     for (size_t i = 0; i < evals.size(); ++i) {
@@ -508,6 +533,7 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
     optimizer->Tell(asked, fitness);
     loop.evaluations = optimizer->evaluations();
     loop.wall_s = elapsed();
+    if (live) loop.live = live->State();
 
     GenerationReport report;
     report.generation = optimizer->generation();
@@ -540,6 +566,7 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
   result.episodes = loop.episodes;
   result.unstable = loop.unstable;
   result.wall_s = elapsed();
+  if (live) result.live = live->Report();
   return result;
 }
 

@@ -99,6 +99,11 @@ struct Running {
   double Var() const { return n > 0 ? m2 / static_cast<double>(n) : 0.0; }
 };
 
+std::string SizeMessage(const char* key, size_t got, int want) {
+  return "simulation state: '" + std::string(key) + "' has " + std::to_string(got) +
+         " values, the model needs " + std::to_string(want);
+}
+
 const char* WarningName(int w) {
   switch (w) {
     case mjWARN_BADQPOS:
@@ -371,12 +376,20 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     for (auto& row : trajectory->qpos) row.assign(m->nq, 0.0);
   }
 
-  // Reset, stand, settle.
-  mj_resetData(m, d);
-  s.PlaceStanding(m, d, robot, settings.start_lying);
-  for (size_t i = 0; i < n; ++i) {
-    s.commanded[i] = joints[i].standing;
-    d->ctrl[joints[i].actuator_id] = joints[i].standing;
+  if (settings.from_current) {
+    // Go on from where the simulation is: the servos hold what they were last told; the
+    // warnings of earlier segments are theirs. mj_forward recomputes every derived quantity
+    // from the state, so a state restored from a checkpoint goes on bit for bit.
+    for (size_t i = 0; i < n; ++i) s.commanded[i] = d->ctrl[joints[i].actuator_id];
+    for (int w : kWatched) d->warning[w].number = 0;
+  } else {
+    // Reset, stand, settle.
+    mj_resetData(m, d);
+    s.PlaceStanding(m, d, robot, settings.start_lying);
+    for (size_t i = 0; i < n; ++i) {
+      s.commanded[i] = joints[i].standing;
+      d->ctrl[joints[i].actuator_id] = joints[i].standing;
+    }
   }
   for (int r = 0; r < ring_rows; ++r) {
     std::copy(s.commanded.begin(), s.commanded.end(),
@@ -413,7 +426,8 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     return false;
   };
 
-  const int64_t settle_steps = static_cast<int64_t>(std::lround(settings.settle / ts));
+  const int64_t settle_steps =
+      settings.from_current ? 0 : static_cast<int64_t>(std::lround(settings.settle / ts));
   for (int64_t i = 0; i < settle_steps; ++i) {
     mj_step(m, d);
     if (check(-settings.settle + (i + 1) * ts)) break;
@@ -427,10 +441,24 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   // Start of the gait.
   const int torso = robot.torso_body();
   const double x0 = d->xpos[3 * torso], y0 = d->xpos[3 * torso + 1];
+  // Forward: world +x, or in live mode the torso's heading now (its x axis on the floor).
+  double hx = 1, hy = 0;
+  if (settings.from_current) {
+    const double ax = d->xmat[9 * torso], ay = d->xmat[9 * torso + 3];
+    const double norm = std::hypot(ax, ay);
+    if (norm > 1e-6) {
+      hx = ax / norm;
+      hy = ay / norm;
+    }
+  }
+  const bool turned = settings.from_current;
+  auto fwd = [&](double dx, double dy) { return turned ? dx * hx + dy * hy : dx; };
+  auto side = [&](double dx, double dy) { return turned ? dy * hx - dx * hy : dy; };
+  bool reached = false;
   const double standing_height = robot.standing_height();
   const FallLimits& fall = robot.fall();
   for (size_t f = 0; f < nf; ++f) {
-    s.foot_start_x[f] = d->geom_xpos[3 * feet[f]];
+    s.foot_start_x[f] = fwd(d->geom_xpos[3 * feet[f]], d->geom_xpos[3 * feet[f] + 1]);
     s.foot_prev_x[f] = s.foot_start_x[f];
     s.foot_prev_y[f] = d->geom_xpos[3 * feet[f] + 1];
     s.prev_contact[f] = 0;
@@ -512,9 +540,10 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
       // Moments for seed 001's eq. (5) (fitness "tracking"), each sample weighing one control
       // step; velocities by finite differences between samples.
       TrackingMoments& tm = out.tracking;
-      const double tx = last_x - x0, ty = last_y - y0, tz = z - standing_height;
-      const double vx = k > 0 ? (last_x - prev_x) / cdt : 0.0;
-      const double vy = k > 0 ? (last_y - prev_y) / cdt : 0.0;
+      const double tx = fwd(last_x - x0, last_y - y0), ty = side(last_x - x0, last_y - y0);
+      const double tz = z - standing_height;
+      const double vx = k > 0 ? fwd(last_x - prev_x, last_y - prev_y) / cdt : 0.0;
+      const double vy = k > 0 ? side(last_x - prev_x, last_y - prev_y) / cdt : 0.0;
       const double vz = k > 0 ? (z - prev_z) / cdt : 0.0;
       tm.time += cdt;
       tm.tt += t * t * cdt;
@@ -539,7 +568,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
       if (s.contact[f]) {
         ++contact_samples[f];
         any_contact = true;
-        best_forward = std::max(best_forward, fx - s.foot_start_x[f]);
+        best_forward = std::max(best_forward, fwd(fx, fy) - s.foot_start_x[f]);
         if (s.in_swing[f]) {  // touch-down ends a swing
           swing_sum += s.swing_peak[f];
           ++swings;
@@ -622,7 +651,12 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     const double posture = std::clamp(z / standing_height, 0.0, 1.0) * (1 + std::cos(tilt)) / 2;
     out.best_posture = std::max(out.best_posture, posture);
     out.final_posture = posture;
-    if (k >= control_steps || (out.fell && settings.stop_on_fall)) break;
+    if (settings.stop_distance > 0 && fwd(last_x - x0, last_y - y0) >= settings.stop_distance) {
+      reached = true;
+    }
+    const bool stood =
+        settings.stop_on_stand && upright_since >= 0 && t - upright_since >= getup.hold - 1e-9;
+    if (k >= control_steps || (out.fell && settings.stop_on_fall) || reached || stood) break;
 
     // Control.
     sensors.time = t;
@@ -678,11 +712,12 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   out.time_to_stand = out.stood_up ? upright_since : out.duration;
   out.final_height_share = standing_height > 0 ? last_z / standing_height : 0;
   out.final_uprightness = std::cos(last_tilt);
-  out.torso_forward = last_x - x0;
-  out.lateral_drift = last_y - y0;
+  out.torso_forward = fwd(last_x - x0, last_y - y0);
+  out.lateral_drift = side(last_x - x0, last_y - y0);
   out.foot_forward = foot_forward;
   out.mean_speed = out.duration > 0 ? out.torso_forward / out.duration : 0.0;
-  const double planned = std::max(settings.duration, out.duration);
+  // A segment that walked its distance took the time it took; any other ran the clock out.
+  const double planned = reached ? out.duration : std::max(settings.duration, out.duration);
   out.trial_speed = planned > 0 ? out.torso_forward / planned : 0.0;
   out.heading_change = yaw_unwrapped - yaw_start;
   out.roll_mean = roll.mean;
@@ -716,18 +751,29 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   if (out.unstable) {
     // Whatever the diverged state says is meaningless: keep it finite for the JSON and the
     // fitness (which penalizes the flag).
-    for (double* v : {&out.torso_forward,      &out.foot_forward,
-                      &out.mean_speed,         &out.trial_speed,
+    for (double* v : {&out.torso_forward,
+                      &out.foot_forward,
+                      &out.mean_speed,
+                      &out.trial_speed,
                       &out.lateral_drift,
-                      &out.heading_change,     &out.roll_mean,
-                      &out.roll_var,           &out.pitch_mean,
-                      &out.pitch_var,          &out.yaw_var,
-                      &out.max_tilt,           &out.theta,
-                      &out.mean_torso_height,  &out.energy,
-                      &out.cost_of_transport,  &out.peak_torque,
-                      &out.foot_clearance,     &out.foot_slip_speed,
-                      &out.final_height_share, &out.final_uprightness,
-                      &out.final_posture,      &out.best_posture}) {
+                      &out.heading_change,
+                      &out.roll_mean,
+                      &out.roll_var,
+                      &out.pitch_mean,
+                      &out.pitch_var,
+                      &out.yaw_var,
+                      &out.max_tilt,
+                      &out.theta,
+                      &out.mean_torso_height,
+                      &out.energy,
+                      &out.cost_of_transport,
+                      &out.peak_torque,
+                      &out.foot_clearance,
+                      &out.foot_slip_speed,
+                      &out.final_height_share,
+                      &out.final_uprightness,
+                      &out.final_posture,
+                      &out.best_posture}) {
       if (!std::isfinite(*v)) *v = 0;
     }
   }
@@ -736,6 +782,44 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     trajectory->qpos.resize(frames);
   }
   return out;
+}
+
+nlohmann::json Episode::SaveState() const {
+  const mjModel* m = impl_->base;
+  const mjData* d = impl_->data.get();
+  auto vec = [](const mjtNum* p, int size) { return std::vector<double>(p, p + size); };
+  return {{"time", d->time},
+          {"qpos", vec(d->qpos, m->nq)},
+          {"qvel", vec(d->qvel, m->nv)},
+          {"act", vec(d->act, m->na)},
+          {"ctrl", vec(d->ctrl, m->nu)},
+          {"qacc_warmstart", vec(d->qacc_warmstart, m->nv)}};
+}
+
+void Episode::RestoreState(const nlohmann::json& state) {
+  const mjModel* m = impl_->base;
+  mjData* d = impl_->data.get();
+  auto read = [&](const char* key, mjtNum* p, int size) {
+    const std::vector<double> v = state.at(key).get<std::vector<double>>();
+    if (static_cast<int>(v.size()) != size) {
+      throw std::invalid_argument(SizeMessage(key, v.size(), size));
+    }
+    std::copy(v.begin(), v.end(), p);
+  };
+  mj_resetData(m, d);
+  d->time = state.at("time").get<double>();
+  read("qpos", d->qpos, m->nq);
+  read("qvel", d->qvel, m->nv);
+  read("act", d->act, m->na);
+  read("ctrl", d->ctrl, m->nu);
+  read("qacc_warmstart", d->qacc_warmstart, m->nv);
+  mj_forward(m, d);
+}
+
+std::array<double, 3> Episode::TorsoPosition() const {
+  const mjData* d = impl_->data.get();
+  const int t = robot_->torso_body();
+  return {d->xpos[3 * t], d->xpos[3 * t + 1], d->xpos[3 * t + 2]};
 }
 
 }  // namespace evogait

@@ -443,7 +443,9 @@ void RunStore::RecordGeneration(int64_t run_id, const GenerationRecord& r) {
           .Bind(5, nlohmann::json(r.normalized[i]).dump());
       q.Bind(6, e.fitness).Bind(7, e.episodes).Bind(8, e.flags.fell).Bind(9, e.flags.crawling);
       q.Bind(10, e.flags.shuffling).Bind(11, e.flags.sliding).Bind(12, e.flags.straining);
-      q.Bind(13, e.flags.unstable).Bind(14, e.metrics.ToJson().dump()).Run();
+      nlohmann::json metrics = e.metrics.ToJson();
+      if (!e.live.is_null()) metrics["live"] = e.live;
+      q.Bind(13, e.flags.unstable).Bind(14, metrics.dump()).Run();
     }
   }
   {
