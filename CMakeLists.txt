@@ -168,6 +168,7 @@ if(EVOGAIT_BUILD_TESTS)
   # End-to-end tests of the program: exit codes, --help, --json shapes.
   add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:evogait_cli>)
   add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/sweep_test.sh $<TARGET_FILE:evogait_cli>)
+  add_test(NAME cli_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/live_test.sh $<TARGET_FILE:evogait_cli>)
   # The run database: kill -9 and resume, concurrent writers, runs/show/export/replay, bad input.
   add_test(NAME cli_resume
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/resume_test.sh $<TARGET_FILE:evogait_cli>)

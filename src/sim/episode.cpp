@@ -208,6 +208,14 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
   m.foot_clearance = real("foot_clearance");
   m.foot_slip_speed = real("foot_slip_speed");
   m.non_foot_contact = real("non_foot_contact");
+  m.time_to_stand = real("time_to_stand");
+  m.final_height_share = real("final_height_share");
+  m.final_uprightness = real("final_uprightness");
+  m.final_posture = real("final_posture");
+  m.best_posture = real("best_posture");
+  m.stood_up = j.at("stood_up").get<bool>();
+  m.fall_direction =
+      ParseFallDirection(j.at("fall_direction").get<std::string>(), "fall_direction");
   m.fell = j.at("fell").get<bool>();
   m.servo_reversals = j.at("servo_reversals").get<int64_t>();
   m.unstable = j.at("unstable").get<bool>();
@@ -813,7 +821,9 @@ void Episode::RestoreState(const nlohmann::json& state) {
   read("act", d->act, m->na);
   read("ctrl", d->ctrl, m->nu);
   read("qacc_warmstart", d->qacc_warmstart, m->nv);
-  mj_forward(m, d);
+  // Positions only: mj_forward here would run the constraint solver once more from the warm
+  // start than the session never interrupted did (Run's own mj_forward does it once).
+  mj_kinematics(m, d);
 }
 
 std::array<double, 3> Episode::TorsoPosition() const {

@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# End-to-end checks of `evogait live` (issue #6 section 3): a tiny session recorded in the run
+# database with its live report, interrupted and resumed to the same result as the session
+# never interrupted, and bad input (a robot without get-up motions, bad trial settings): exit 2.
+set -u
+bin="$1"
+fail=0
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+out="$work/stdout" err="$work/err"
+check() {  # check NAME EXPECTED_STATUS COMMAND...
+  local name="$1" want="$2"; shift 2
+  "$@" >"$out" 2>"$err"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    echo "FAIL $name: exit $got, want $want"; cat "$err"; fail=1
+  else
+    echo "ok   $name"
+  fi
+}
+says() {  # says NAME TEXT: stderr holds TEXT
+  grep -qF -- "$2" "$err" || { echo "FAIL $1: stderr lacks '$2'"; cat "$err"; fail=1; }
+}
+tiny=(--optimizer ga --set optimizer.population=3 --trial-time 1 --seed 2)
+
+check help 0 "$bin" live --help
+grep -qF "never in parallel" "$out" || { echo "FAIL help: no word on parallel trials"; fail=1; }
+check live 0 "$bin" live "${tiny[@]}" --budget 6 --db a.db --json
+python3 - "$out" <<'PY' || fail=1
+import json, sys
+j = json.load(open(sys.argv[1]))
+live = j["live"]
+for k in ("trials", "falls", "falls_by_direction", "getups", "failed_getups",
+          "human_interventions", "distance_m", "sim_time_s", "energy_j", "servo_reversals",
+          "best_speed_curve"):
+    assert k in live, k
+assert live["trials"] == j["evaluations"], live
+assert live["getups"] + live["failed_getups"] == live["falls"], live
+PY
+says live-lines "one after another (one robot: never in parallel)"
+check export 0 "$bin" export 1 --db a.db --format json
+grep -qF '"live"' "$out" || { echo "FAIL export: individuals carry no live record"; fail=1; }
+
+# Interrupted after the first generation (SIGINT), then resumed: the same summary.
+"$bin" live "${tiny[@]}" --budget 30 --db b.db --json >/dev/null 2>&1 &
+pid=$!
+sleep 2
+kill -INT "$pid" 2>/dev/null
+wait "$pid"
+check resume 0 "$bin" resume 1 --db b.db --json --out resumed
+cp "$out" resumed.json
+check straight 0 "$bin" live "${tiny[@]}" --budget 30 --no-db --json --out straight
+python3 - resumed.json "$out" <<'PY' || { echo "FAIL resume: not the session never interrupted"; fail=1; }
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+for k in ("best_fitness", "best_speed_mps", "evaluations", "live"):
+    assert a[k] == b[k], (k, a[k], b[k])
+PY
+
+check aibo 2 "$bin" live --robot aibo --no-db
+says aibo "live: robot 'aibo' has no get-up motion [getup.front], [getup.back], [getup.side]"
+says aibo "evolve them with \`evogait learn --robot aibo --task getup-front\`"
+check trial-time 2 "$bin" live --trial-time -1 --no-db
+says trial-time "--trial-time must be > 0, got -1"
+check both 2 "$bin" live --trial-time 1 --trial-distance 2 --no-db
+[ -e evogait.db ] && { echo "FAIL refused runs left a database behind"; fail=1; }
+exit $fail
