@@ -81,6 +81,7 @@ add_library(evogait
   src/store/sweep.cpp
   src/store/table.cpp
   src/eval/getup_task.cpp
+  src/eval/live.cpp
 )
 target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
@@ -115,6 +116,7 @@ add_executable(evogait_cli
   src/cli/video_cmd.cpp
   src/cli/bench_cmd.cpp
   src/cli/bench_getup_cmd.cpp
+  src/cli/live_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)
 target_link_libraries(evogait_cli PRIVATE evogait evogait_bench CLI11::CLI11 fmt::fmt)
@@ -158,6 +160,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/store/sweep_test.cpp
     tests/store/table_test.cpp
     tests/eval/getup_task_test.cpp
+    tests/eval/live_test.cpp
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt
@@ -168,6 +171,7 @@ if(EVOGAIT_BUILD_TESTS)
   add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/cli_test.sh $<TARGET_FILE:evogait_cli>)
   add_test(NAME cli_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/sweep_test.sh $<TARGET_FILE:evogait_cli>)
   add_test(NAME cli_report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/report_test.sh $<TARGET_FILE:evogait_cli>)
+  add_test(NAME cli_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/live_test.sh $<TARGET_FILE:evogait_cli>)
   # The run database: kill -9 and resume, concurrent writers, runs/show/export/replay, bad input.
   add_test(NAME cli_resume
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/resume_test.sh $<TARGET_FILE:evogait_cli>)
