@@ -37,7 +37,6 @@ int main(int argc, char** argv) {
   evogait::cli::AddVideo(app, status);
   evogait::cli::AddSweep(app, status);
   evogait::cli::AddTable(app, status);
-  CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers");
   CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers, throughput, getup");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);
