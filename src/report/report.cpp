@@ -14,6 +14,8 @@
 
 #include "evogait/fitness.hpp"
 #include "evogait/gait.hpp"
+#include "evogait/getup_task.hpp"
+#include "evogait/learn.hpp"
 #include "evogait/version.hpp"
 #include "report_internal.hpp"
 
@@ -216,13 +218,23 @@ Replay ReplayBest(const ReportRun& run, const ReplaySettings& settings) {
   const nlohmann::json& r = c["resolved"];
   Replay out;
   out.robot = RebuildRobot(run);
-  std::unique_ptr<Gait> gait = MakeGait(Get<std::string>(r, "gait", where + ": resolved"),
-                                        c.value("gait_settings", nlohmann::json::object()));
+  nlohmann::json gait_settings = c.value("gait_settings", nlohmann::json::object());
   EpisodeSettings episode;
   const nlohmann::json e = c.value("episode", nlohmann::json::object());
   episode.control_dt = e.value("control_dt", episode.control_dt);
   episode.settle = e.value("settle", episode.settle);
   episode.stop_on_fall = e.value("stop_on_fall", episode.stop_on_fall) && settings.stop_on_fall;
+  // A get-up run (learn --task getup-*) records the user's config; replay it as it was learned:
+  // the task's motion (not the default front one), lying that way, not stopping at the fall.
+  if (c.value("task", std::string("walk")) != "walk") {
+    const LearnConfig task = WithTask(LearnConfig::FromJson(c));
+    gait_settings = task.gait_settings;
+    episode.settle = task.episode.settle;
+    episode.start_lying = task.episode.start_lying;
+    episode.stop_on_fall = task.episode.stop_on_fall;
+  }
+  std::unique_ptr<Gait> gait =
+      MakeGait(Get<std::string>(r, "gait", where + ": resolved"), gait_settings);
   episode.duration = r.value("episode_s", e.value("duration", episode.duration));
   if (settings.seconds > 0) episode.duration = settings.seconds;
   episode.record = true;

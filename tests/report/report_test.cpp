@@ -161,6 +161,29 @@ TEST(ReportTest, RunJsonRoundTripsAndTheReplayIsTheScoredEpisode) {
   std::filesystem::remove_all(dir);
 }
 
+// A get-up run is replayed as it was learned: its own motion (here the back one), lying that
+// way, so the replay is the scored episode (the default front motion from standing was played
+// before, and threw where the two motions differ in size).
+TEST(ReportTest, GetupRunReplaysItsMotionFromLying) {
+  LearnConfig config;
+  config.robot = "brat";
+  config.task = "getup-back";
+  config.budget = 6;
+  config.workers = 1;
+  config.seed = 1;
+  const LearnResult result = Learn(config);
+  const std::string dir = ::testing::TempDir() + "/report_test_getup";
+  std::filesystem::remove_all(dir);
+  WriteLearnOutputs(result, config, dir);
+  const Replay replay = ReplayBest(LoadReportRun(dir));
+  EXPECT_EQ(replay.metrics.stood_up, result.best.metrics.stood_up);
+  EXPECT_EQ(replay.metrics.time_to_stand, result.best.metrics.time_to_stand);
+  ASSERT_FALSE(replay.trajectory.qpos.empty());
+  // Torso origin height (free joint qpos[2]) in the first frame: lying, not standing.
+  EXPECT_LT(replay.trajectory.qpos.front()[2], 0.5 * replay.robot->standing_height());
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ReportTest, HtmlIsSelfContained) {
   const LearnConfig config = Tiny();
   const LearnResult result = Learn(config);
