@@ -204,6 +204,16 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
   m.foot_slip_speed = real("foot_slip_speed");
   m.non_foot_contact = real("non_foot_contact");
   m.fell = j.at("fell").get<bool>();
+  // The fall and get-up metrics (issue #6); runs recorded before them lack the keys.
+  auto optional_real = [&](const char* key) { return j.contains(key) ? real(key) : 0.0; };
+  m.fall_direction =
+      ParseFallDirection(j.value("fall_direction", std::string("none")), "metrics fall_direction");
+  m.stood_up = j.value("stood_up", false);
+  m.time_to_stand = optional_real("time_to_stand");
+  m.final_height_share = optional_real("final_height_share");
+  m.final_uprightness = optional_real("final_uprightness");
+  m.final_posture = optional_real("final_posture");
+  m.best_posture = optional_real("best_posture");
   m.servo_reversals = j.at("servo_reversals").get<int64_t>();
   m.unstable = j.at("unstable").get<bool>();
   m.unstable_reason = j.at("unstable_reason").get<std::string>();
