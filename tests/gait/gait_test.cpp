@@ -67,7 +67,7 @@ TEST(StartingSpace, UnknownGaitNameIsRefused) {
   const auto robot = TinyWith("[defaults.start.oscilator]\nperiod_s = 0.5\n");
   const std::string error = test::ErrorOf([&] { StartingSpace(*MakeGait("oscillator"), *robot); });
   EXPECT_NE(error.find(": [defaults.start.oscilator]: unknown gait 'oscilator'; valid: "
-                       "command-string, cpg, fourier, locus, oscillator"),
+                       "command-string, cpg, fourier, keyframes, locus, oscillator"),
             std::string::npos)
       << error;
 }
