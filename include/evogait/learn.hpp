@@ -39,8 +39,8 @@ struct LearnConfig {
   // own initial values, with the parameter names it was recorded under (they must match).
   Genome initial_genome;
   std::vector<std::string> initial_names;
-  int64_t init_from = 0;  // the run it came from (recorded; 0: none)
-  bool episode_settle_set = false;    // --set episode.settle given: the task's default yields
+  int64_t init_from = 0;            // the run it came from (recorded; 0: none)
+  bool episode_settle_set = false;  // --set episode.settle given: the task's default yields
   // `evogait live`: the candidates walk one after another on one robot that is never reset.
   LiveSettings live;
 
@@ -102,7 +102,7 @@ struct LearnLoopState {
   Genome best_genome;  // gait units
   Evaluation best;     // metrics as Metrics::ToJson() carries them
   int64_t evaluations = 0, episodes = 0, unstable = 0;
-  double wall_s = 0;  // accumulated over every process that worked on the run
+  double wall_s = 0;    // accumulated over every process that worked on the run
   nlohmann::json live;  // a live run's LiveSession::State(): the simulation and its counters
 
   nlohmann::json ToJson() const;

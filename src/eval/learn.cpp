@@ -221,29 +221,29 @@ void LearnConfig::LoadToml(const std::string& path) {
 
 nlohmann::json LearnConfig::ToJson() const {
   nlohmann::json j = {{"robot", robot},
-          {"model", model},
-          {"task", task},
-          {"gait", gait},
-          {"optimizer", optimizer},
-          {"fitness", fitness},
-          {"budget", budget},
-          {"time_limit", time_limit},
-          {"workers", workers},
-          {"seed", seed},
-          {"optimizer_settings", optimizer_settings},
-          {"gait_settings", gait_settings},
-          {"fitness_settings", fitness_settings},
-          {"episode",
-           {{"duration", episode.duration},
-            {"control_dt", episode.control_dt},
-            {"settle", episode.settle},
-            {"stop_on_fall", episode.stop_on_fall},
-            {"start_lying", FallDirectionName(episode.start_lying)}}},
-          {"episode_duration_set", episode_duration_set},
-          {"episode_settle_set", episode_settle_set},
-          {"initial_genome", initial_genome},
-          {"initial_names", initial_names},
-          {"init_from", init_from}};
+                      {"model", model},
+                      {"task", task},
+                      {"gait", gait},
+                      {"optimizer", optimizer},
+                      {"fitness", fitness},
+                      {"budget", budget},
+                      {"time_limit", time_limit},
+                      {"workers", workers},
+                      {"seed", seed},
+                      {"optimizer_settings", optimizer_settings},
+                      {"gait_settings", gait_settings},
+                      {"fitness_settings", fitness_settings},
+                      {"episode",
+                       {{"duration", episode.duration},
+                        {"control_dt", episode.control_dt},
+                        {"settle", episode.settle},
+                        {"stop_on_fall", episode.stop_on_fall},
+                        {"start_lying", FallDirectionName(episode.start_lying)}}},
+                      {"episode_duration_set", episode_duration_set},
+                      {"episode_settle_set", episode_settle_set},
+                      {"initial_genome", initial_genome},
+                      {"initial_names", initial_names},
+                      {"init_from", init_from}};
   if (live.enabled) j["live"] = live.ToJson();
   return j;
 }
@@ -281,20 +281,20 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
 
 nlohmann::json LearnResult::Summary() const {
   nlohmann::json j = {{"best_fitness", best.fitness},
-          {"best_speed_mps", best.metrics.mean_speed},
-          {"fell", best.metrics.fell},
-          {"stood_up", best.metrics.stood_up},
-          {"time_to_stand_s", best.metrics.time_to_stand},
-          {"non_foot_contact", best.metrics.non_foot_contact},
-          {"evaluations", evaluations},
-          {"episodes", episodes},
-          {"unstable", unstable},
-          {"wall_s", wall_s},
-          {"stop_reason", fmt::format("{}", fmt::join(stop_reasons, ","))},
-          {"robot", robot},
-          {"gait", gait},
-          {"optimizer", optimizer},
-          {"fitness", fitness}};
+                      {"best_speed_mps", best.metrics.mean_speed},
+                      {"fell", best.metrics.fell},
+                      {"stood_up", best.metrics.stood_up},
+                      {"time_to_stand_s", best.metrics.time_to_stand},
+                      {"non_foot_contact", best.metrics.non_foot_contact},
+                      {"evaluations", evaluations},
+                      {"episodes", episodes},
+                      {"unstable", unstable},
+                      {"wall_s", wall_s},
+                      {"stop_reason", fmt::format("{}", fmt::join(stop_reasons, ","))},
+                      {"robot", robot},
+                      {"gait", gait},
+                      {"optimizer", optimizer},
+                      {"fitness", fitness}};
   if (!live.is_null()) j["live"] = live;
   return j;
 }
@@ -321,12 +321,12 @@ Evaluation EvaluationFromJson(const nlohmann::json& j) {
 
 nlohmann::json LearnLoopState::ToJson() const {
   nlohmann::json j = {{"have_best", have_best},
-          {"best_genome", best_genome},
-          {"best", EvaluationToJson(best)},
-          {"evaluations", evaluations},
-          {"episodes", episodes},
-          {"unstable", unstable},
-          {"wall_s", wall_s}};
+                      {"best_genome", best_genome},
+                      {"best", EvaluationToJson(best)},
+                      {"evaluations", evaluations},
+                      {"episodes", episodes},
+                      {"unstable", unstable},
+                      {"wall_s", wall_s}};
   if (!live.is_null()) j["live"] = live;
   return j;
 }

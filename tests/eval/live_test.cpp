@@ -6,11 +6,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "../test_util.hpp"
 #include "evogait/fitness.hpp"
 #include "evogait/learn.hpp"
 #include "evogait/rng.hpp"
 #include "evogait/store.hpp"
-#include "../test_util.hpp"
 
 namespace evogait {
 namespace {
