@@ -79,8 +79,8 @@ void AddLearn(CLI::App& app, int& status) {
                   "A TOML file of settings ([learn], [optimizer], "
                   "[gait], [fitness], [episode])");
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
-  AddDbOption(*cmd, o->db);
-  cmd->add_flag("--no-db", o->no_db, "Do not record the run");
+  CLI::Option* db = AddDbOption(*cmd, o->db);
+  cmd->add_flag("--no-db", o->no_db, "Do not record the run")->excludes(db);
   cmd->add_option("--name", o->name,
                   "The run's name in the database (default robot-gait-optimizer)");
   cmd->add_option("--init-from", o->init_from,

@@ -66,8 +66,8 @@ void AddLive(CLI::App& app, int& status) {
                   "key=value settings: optimizer.KEY, gait.KEY, fitness.KEY, episode.KEY (see "
                   "docs/settings.md)");
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
-  AddDbOption(*cmd, o->db);
-  cmd->add_flag("--no-db", o->no_db, "Do not record the run");
+  CLI::Option* db = AddDbOption(*cmd, o->db);
+  cmd->add_flag("--no-db", o->no_db, "Do not record the run")->excludes(db);
   cmd->add_option("--name", o->name,
                   "The run's name in the database (default robot-gait-optimizer)");
   cmd->add_flag("--json", o->json,

@@ -68,8 +68,8 @@ nlohmann::json RunJson(const StoredRun& r) {
           {"version", r.version}};
 }
 
-void AddDbOption(CLI::App& cmd, std::string& db) {
-  cmd.add_option("--db", db, "The run database (SQLite)")->capture_default_str();
+CLI::Option* AddDbOption(CLI::App& cmd, std::string& db) {
+  return cmd.add_option("--db", db, "The run database (SQLite)")->capture_default_str();
 }
 
 void CheckOutFolder(const std::string& dir) {

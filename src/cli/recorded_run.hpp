@@ -19,7 +19,7 @@ nlohmann::json RunJson(const StoredRun& run);
 std::string StatusText(const StoredRun& run);
 
 // --db FILE on a command (default evogait.db in the working folder).
-void AddDbOption(CLI::App& cmd, std::string& db);
+CLI::Option* AddDbOption(CLI::App& cmd, std::string& db);
 
 struct RecordedRun {
   LearnResult result;

@@ -35,7 +35,7 @@ tiny=(--budget 12 --set episode.duration=0.5 --workers 1)
 db="$dir/t.db"
 
 check learn-1 0 "$bin" learn "${tiny[@]}" --seed 1 --db "$db" --out "$dir/run1"
-check learn-2 0 "$bin" learn "${tiny[@]}" --seed 2 --db "$db" --no-db --out "$dir/nodb"
+check learn-2 0 "$bin" learn "${tiny[@]}" --seed 2 --no-db --out "$dir/nodb"
 
 # A report of a RUN id: the stored configuration, generation log and best individual.
 check report-id 0 "$bin" report 1 --db "$db" -o "$dir/r1.html" --json

@@ -82,9 +82,13 @@ init=$(sqlite3 "$db" "SELECT json_extract(config, '$.initial_genome') FROM runs 
 [ "$best" = "$init" ] || { echo "FAIL init-from genome: $init, want $best"; fail=1; }
 [ "$(sqlite3 "$db" "SELECT fitness FROM runs WHERE id = 3")" = robust ] ||
   { echo "FAIL init-from keeps its own --fitness"; fail=1; }
-check no-db 0 "$bin" learn "${tiny[@]}" --no-db --db "$work/none.db" --out "$work/d" --json
-[ -e "$work/none.db" ] && { echo "FAIL --no-db created a database"; fail=1; }
+mkdir -p "$work/nodb"
+check no-db 0 env -C "$work/nodb" "$bin" learn "${tiny[@]}" --no-db --out "$work/d" --json
+[ -e "$work/nodb/evogait.db" ] && { echo "FAIL --no-db created a database"; fail=1; }
 grep -q '"run_id"' "$out" && { echo "FAIL --no-db printed a run_id"; fail=1; }
+check no-db-and-db 2 "$bin" learn "${tiny[@]}" --no-db --db "$work/none.db" --out "$work/d2"
+says no-db-and-db "--db excludes --no-db"
+[ -e "$work/none.db" ] || [ -e "$work/d2" ] && { echo "FAIL refused learn left files"; fail=1; }
 
 # SIGTERM (or Ctrl-C) ends a run after its generation: "interrupted", exit 130, resumable.
 "$bin" learn --budget 600 --set episode.duration=1 --workers 1 --db "$work/int.db" \
