@@ -35,12 +35,12 @@ struct LearnConfig {
   nlohmann::json fitness_settings = nlohmann::json::object();
   EpisodeSettings episode;
   bool episode_duration_set = false;  // --set episode.duration given: the robot's default yields
+  bool episode_settle_set = false;    // --set episode.settle given: the task's default yields
   // --init-from RUN: the genome (gait units) every optimizer starts from instead of the gait's
   // own initial values, with the parameter names it was recorded under (they must match).
   Genome initial_genome;
   std::vector<std::string> initial_names;
-  int64_t init_from = 0;            // the run it came from (recorded; 0: none)
-  bool episode_settle_set = false;  // --set episode.settle given: the task's default yields
+  int64_t init_from = 0;  // the run it came from (recorded; 0: none)
   // `evogait live`: the candidates walk one after another on one robot that is never reset.
   LiveSettings live;
 
