@@ -31,6 +31,10 @@ struct RunStart {
   std::vector<std::string> parameter_names;
   std::string model_text, toml_text;  // the robot as loaded (Robot::model_text(), toml_text())
   std::optional<int64_t> sweep_id;
+
+  // What a run that the learning loop has resolved begins with (LearnHooks::start): its
+  // configuration, names and the robot's texts as loaded. `name` and `sweep_id` stay empty.
+  static RunStart FromResult(const LearnResult& result, uint64_t seed);
 };
 
 // A recorded run, as `evogait runs` and `show` list it.

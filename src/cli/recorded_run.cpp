@@ -112,17 +112,8 @@ RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::s
         owned = std::make_unique<RunStore>(create_db, RunStore::Mode::kCreate);
         store = owned.get();
       }
-      RunStart s;
+      RunStart s = RunStart::FromResult(r, config.seed);
       s.name = name.empty() ? fmt::format("{}-{}-{}", r.robot, r.gait, r.optimizer) : name;
-      s.config = r.config;
-      s.seed = config.seed;
-      s.robot = r.robot;
-      s.gait = r.gait;
-      s.optimizer = r.optimizer;
-      s.fitness = r.fitness;
-      s.parameter_names = r.parameter_names;
-      s.model_text = r.robot_model->model_text();
-      s.toml_text = r.robot_model->toml_text();
       s.sweep_id = sweep_id;
       run.run_id = store->BeginRun(s);
       std::cerr << fmt::format("run {} in {}\n", run.run_id, store->path());

@@ -381,6 +381,20 @@ nlohmann::json RunStore::Sweep(int64_t sweep_id) const {
   return j;
 }
 
+RunStart RunStart::FromResult(const LearnResult& r, uint64_t seed) {
+  RunStart s;
+  s.config = r.config;
+  s.seed = seed;
+  s.robot = r.robot;
+  s.gait = r.gait;
+  s.optimizer = r.optimizer;
+  s.fitness = r.fitness;
+  s.parameter_names = r.parameter_names;
+  s.model_text = r.robot_model->model_text();
+  s.toml_text = r.robot_model->toml_text();
+  return s;
+}
+
 int64_t RunStore::BeginRun(const RunStart& s) {
   Transaction t(*this);
   Statement q = Prepare(db_, *this,

@@ -9,19 +9,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
 out="$work/stdout" err="$work/err"
-check() {  # check NAME EXPECTED_STATUS COMMAND...
-  local name="$1" want="$2"; shift 2
-  "$@" >"$out" 2>"$err"
-  local got=$?
-  if [ "$got" -ne "$want" ]; then
-    echo "FAIL $name: exit $got, want $want"; cat "$err"; fail=1
-  else
-    echo "ok   $name"
-  fi
-}
-says() {  # says NAME TEXT: stderr holds TEXT
-  grep -qF -- "$2" "$err" || { echo "FAIL $1: stderr lacks '$2'"; cat "$err"; fail=1; }
-}
+source "$(dirname "$0")/check_lib.sh"
 tiny=(--optimizer ga --set optimizer.population=3 --trial-time 1 --seed 2)
 
 check help 0 "$bin" live --help

@@ -7,16 +7,7 @@ fail=0
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 out="$dir/out" err="$dir/err"
-check() {  # check NAME EXPECTED_STATUS COMMAND...
-  local name="$1" want="$2"; shift 2
-  "$@" >"$out" 2>"$err"
-  local got=$?
-  if [ "$got" -ne "$want" ]; then
-    echo "FAIL $name: exit $got, want $want"; cat "$err"; fail=1
-  else
-    echo "ok   $name"
-  fi
-}
+source "$(dirname "$0")/check_lib.sh"
 expect_err() {  # expect_err NAME TEXT: stderr is exactly "evogait: TEXT"
   if [ "$(cat "$err")" != "evogait: $2" ]; then
     echo "FAIL $1 message: $(cat "$err")"; fail=1

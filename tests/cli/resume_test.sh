@@ -11,19 +11,7 @@ work=$(mktemp -d)
 chmod 755 "$work"
 trap 'rm -rf "$work"' EXIT
 out="$work/out" err="$work/err"
-check() {  # check NAME EXPECTED_STATUS COMMAND...
-  local name="$1" want="$2"; shift 2
-  "$@" >"$out" 2>"$err"
-  local got=$?
-  if [ "$got" -ne "$want" ]; then
-    echo "FAIL $name: exit $got, want $want"; cat "$err"; fail=1
-  else
-    echo "ok   $name"
-  fi
-}
-says() {  # says NAME TEXT: stderr holds TEXT
-  grep -qF -- "$2" "$err" || { echo "FAIL $1: stderr lacks '$2'"; cat "$err"; fail=1; }
-}
+source "$(dirname "$0")/check_lib.sh"
 tiny=(--budget 24 --set episode.duration=1 --set episode.settle=0.2 --workers 1)
 
 # Kill -9 at several moments, once inside a transaction, then resume: bit-identical.

@@ -149,15 +149,7 @@ TEST(Live, LearnRecordsAndResumesALiveRun) {
   int64_t id = 0;
   LearnHooks hooks;
   hooks.start = [&](const LearnResult& r) {
-    RunStart s;
-    s.config = r.config;
-    s.robot = r.robot;
-    s.gait = r.gait;
-    s.optimizer = r.optimizer;
-    s.fitness = r.fitness;
-    s.parameter_names = r.parameter_names;
-    s.model_text = r.robot_model->model_text();
-    s.toml_text = r.robot_model->toml_text();
+    const RunStart s = RunStart::FromResult(r, 0);
     id = store.BeginRun(s);
   };
   hooks.record = [&](const GenerationRecord& g) { store.RecordGeneration(id, g); };

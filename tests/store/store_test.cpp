@@ -340,15 +340,7 @@ TEST(StoreResumeTest, ResumingFromTheStoreReproducesTheRecordedRun) {
     LearnHooks h;
     h.start = [&store, &run_id](const LearnResult& r) {
       if (run_id != 0) return;
-      RunStart s;
-      s.config = r.config;
-      s.robot = r.robot;
-      s.gait = r.gait;
-      s.optimizer = r.optimizer;
-      s.fitness = r.fitness;
-      s.parameter_names = r.parameter_names;
-      s.model_text = r.robot_model->model_text();
-      s.toml_text = r.robot_model->toml_text();
+      const RunStart s = RunStart::FromResult(r, 0);
       run_id = store.BeginRun(s);
     };
     h.record = [&store, &run_id](const GenerationRecord& g) { store.RecordGeneration(run_id, g); };
