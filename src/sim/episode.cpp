@@ -208,14 +208,6 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
   m.foot_clearance = real("foot_clearance");
   m.foot_slip_speed = real("foot_slip_speed");
   m.non_foot_contact = real("non_foot_contact");
-  m.time_to_stand = real("time_to_stand");
-  m.final_height_share = real("final_height_share");
-  m.final_uprightness = real("final_uprightness");
-  m.final_posture = real("final_posture");
-  m.best_posture = real("best_posture");
-  m.stood_up = j.at("stood_up").get<bool>();
-  m.fall_direction =
-      ParseFallDirection(j.at("fall_direction").get<std::string>(), "fall_direction");
   m.fell = j.at("fell").get<bool>();
   // The fall and get-up metrics (issue #6); runs recorded before them lack the keys.
   auto optional_real = [&](const char* key) { return j.contains(key) ? real(key) : 0.0; };
@@ -231,14 +223,6 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
   m.unstable = j.at("unstable").get<bool>();
   m.unstable_reason = j.at("unstable_reason").get<std::string>();
   m.steps = j.at("steps").get<int64_t>();
-  m.fall_direction =
-      ParseFallDirection(j.at("fall_direction").get<std::string>(), "fall_direction");
-  m.stood_up = j.at("stood_up").get<bool>();
-  m.time_to_stand = real("time_to_stand");
-  m.final_height_share = real("final_height_share");
-  m.final_uprightness = real("final_uprightness");
-  m.final_posture = real("final_posture");
-  m.best_posture = real("best_posture");
   for (const nlohmann::json& s : j.at("foot_contact_share")) {
     m.foot_contact_share.push_back(FromFiniteOrNull(s, nan));
   }
