@@ -104,6 +104,9 @@ struct Metrics {
   double peak_torque = 0;              // N·m, largest |tau| of any servo
   double torque_limit_share = 0;       // largest share of time any one servo sits at its limit
   double mean_torque_limit_share = 0;  // mean over servos
+  // Per servo, in Robot::joints() order (0 for a servo with no torque limit): which servo caps
+  // a gait shows here, not in the worst share alone.
+  std::vector<double> servo_limit_share;
   // Feet.
   double foot_clearance = 0;               // m, mean over swing phases of the highest foot lift
   double foot_slip_speed = 0;              // m/s, mean horizontal speed of feet in contact

@@ -177,6 +177,9 @@ nlohmann::json Metrics::ToJson() const {
   nlohmann::json shares = nlohmann::json::array();
   for (double s : foot_contact_share) shares.push_back(FiniteOrNull(s));
   j["foot_contact_share"] = std::move(shares);
+  nlohmann::json servo = nlohmann::json::array();
+  for (double v : servo_limit_share) servo.push_back(FiniteOrNull(v));
+  j["servo_limit_share"] = std::move(servo);
   return j;
 }
 
@@ -226,6 +229,12 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
   m.steps = j.at("steps").get<int64_t>();
   for (const nlohmann::json& s : j.at("foot_contact_share")) {
     m.foot_contact_share.push_back(FromFiniteOrNull(s, nan));
+  }
+  // Runs recorded before the per-servo shares lack the key.
+  if (j.contains("servo_limit_share")) {
+    for (const nlohmann::json& s : j.at("servo_limit_share")) {
+      m.servo_limit_share.push_back(FromFiniteOrNull(s, nan));
+    }
   }
   return m;
 }
@@ -762,10 +771,12 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
       out.torso_forward > 1e-3 && mg > 0 ? out.energy / (mg * out.torso_forward) : 0.0;
   double share_sum = 0;
   int limited = 0;
+  out.servo_limit_share.assign(n, 0.0);
   for (size_t i = 0; i < n; ++i) {
     if (joints[i].torque <= 0) continue;
     const double share =
         physics_steps > 0 ? static_cast<double>(s.at_limit[i]) / physics_steps : 0.0;
+    out.servo_limit_share[i] = share;
     out.torque_limit_share = std::max(out.torque_limit_share, share);
     share_sum += share;
     ++limited;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -119,6 +120,14 @@ TEST(Episode, DeterministicAndReusable) {
   EXPECT_GT(first.servo_reversals, 0);
   EXPECT_EQ(first.steps, 1000);
   EXPECT_DOUBLE_EQ(first.duration, 2.0);
+  // One limit share per servo: the worst is torque_limit_share, their mean the mean share.
+  ASSERT_EQ(first.servo_limit_share.size(), robot->joints().size());
+  double sum = 0;
+  for (double share : first.servo_limit_share) sum += share;
+  EXPECT_EQ(*std::max_element(first.servo_limit_share.begin(), first.servo_limit_share.end()),
+            first.torque_limit_share);
+  EXPECT_DOUBLE_EQ(sum / first.servo_limit_share.size(), first.mean_torque_limit_share);
+  EXPECT_GT(first.torque_limit_share, 0);  // the trot's fast swings reach the limit
 }
 
 TEST(Episode, StandingStillGoesNowhereAndDoesNotSink) {
