@@ -59,7 +59,9 @@ nlohmann::json RunThroughput(const ThroughputOptions& options, std::ostream* pro
   const std::string gait_name = !options.gait.empty()             ? options.gait
                                 : !robot->defaults().gait.empty() ? robot->defaults().gait
                                                                   : "oscillator";
-  std::shared_ptr<const Gait> gait = MakeGait(gait_name);
+  // The gait as `learn` makes it: robot.toml's settings and designed start.
+  std::shared_ptr<const Gait> gait =
+      MakeGait(gait_name, RobotGaitSettings(gait_name, *robot, nlohmann::json::object()));
   const SearchSpace space = StartingSpace(*gait, *robot);
   const Genome genome = space.Initial();
 

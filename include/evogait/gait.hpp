@@ -60,4 +60,11 @@ std::vector<std::string> GaitNames();
 // parameter the space lacks or a value outside its bounds, or of an unknown gait name.
 SearchSpace StartingSpace(const Gait& gait, const Robot& robot);
 
+// The settings a run makes its gait with: `requested` (the run's --set gait.KEY and config
+// file) over robot.toml's [defaults.gait_settings.GAIT] for that gait. Throws
+// std::invalid_argument naming the file and line of a default the gait refuses, or of an
+// unknown gait name.
+nlohmann::json RobotGaitSettings(const std::string& gait, const Robot& robot,
+                                 const nlohmann::json& requested);
+
 }  // namespace evogait

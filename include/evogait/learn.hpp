@@ -164,6 +164,7 @@ struct LearnSetup {
   int64_t budget = 0;
   std::vector<std::string> inferred;
   nlohmann::json optimizer_settings;  // as handed to MakeOptimizer
+  nlohmann::json gait_settings;       // as handed to MakeGait (robot.toml's defaults included)
 };
 LearnSetup ResolveLearn(const LearnConfig& config, std::shared_ptr<const Robot> robot = nullptr);
 

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 struct mjModel_;
@@ -77,6 +78,14 @@ struct StartValue {
 // One parameter's search bounds from robot.toml's [defaults.bounds.GAIT] table: a narrower
 // window than the gait's own (which follows the joint ranges), so a range widened for one
 // motion, say a get-up, does not change what the walk searches.
+// One gait setting from robot.toml's [defaults.gait_settings.GAIT] table: what `--set
+// gait.KEY=VALUE` sets, for this robot unless the run sets it.
+struct GaitSettingValue {
+  std::string key;
+  std::variant<int64_t, double, bool, std::string> value;
+  std::string where;
+};
+
 struct BoundsValue {
   std::string parameter;
   double lo = 0, hi = 0;  // in the gait's own units
@@ -123,6 +132,8 @@ struct RobotDefaults {
   std::map<std::string, std::vector<StartValue>> start;
   // Search bounds by gait name (parameters not named keep the gait's own).
   std::map<std::string, std::vector<BoundsValue>> bounds;
+  // Gait settings by gait name, for example a waveform shape that suits this robot's servos.
+  std::map<std::string, std::vector<GaitSettingValue>> gait_settings;
   // [defaults.realism]: the robot's own realism limits by fitness key (crawl_share,
   // min_clearance, max_slip, max_limit_share).
   std::map<std::string, double> realism;

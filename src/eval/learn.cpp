@@ -373,7 +373,8 @@ LearnSetup ResolveLearn(const LearnConfig& requested, std::shared_ptr<const Robo
                                       : "distance-stability";
   s.budget = config.budget > 0 ? config.budget : LearnConfig::kDefaultBudget;
   s.task.robot = robot;
-  s.task.gait = MakeGait(s.gait, config.gait_settings);
+  s.gait_settings = RobotGaitSettings(s.gait, *robot, config.gait_settings);
+  s.task.gait = MakeGait(s.gait, s.gait_settings);
   nlohmann::json fitness_settings = config.fitness_settings;
   // robot.toml's [defaults.realism]: the robot's own limits (its servos, its size), under what
   // the run sets; getup keeps realism off unless asked for.
@@ -507,6 +508,7 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
                                {"fitness", result.fitness},
                                {"budget", budget},
                                {"episode_s", setup.task.episode.duration},
+                               {"gait_settings", setup.gait_settings},
                                {"workers", live ? 1 : evaluator->workers()},
                                {"optimizer_settings", optimizer->settings()},
                                {"fitness_settings", setup.task.fitness->settings()},

@@ -161,6 +161,31 @@ SearchSpace StartingSpace(const Gait& gait, const Robot& robot) {
   return SearchSpace(std::move(params));
 }
 
+nlohmann::json RobotGaitSettings(const std::string& gait, const Robot& robot,
+                                 const nlohmann::json& requested) {
+  const RobotDefaults& defaults = robot.defaults();
+  for (const auto& [name, values] : defaults.gait_settings) {
+    CheckGaitNames("gait_settings", values.empty() ? "robot.toml" : values.front().where, name);
+  }
+  nlohmann::json out = requested.is_null() ? nlohmann::json::object() : requested;
+  const auto mine = defaults.gait_settings.find(gait);
+  if (mine == defaults.gait_settings.end()) return out;
+  for (const GaitSettingValue& v : mine->second) {
+    if (out.contains(v.key)) continue;  // the run's own setting wins
+    nlohmann::json value;
+    std::visit([&](const auto& x) { value = x; }, v.value);
+    // Each default alone first, so that a bad one is named with its line.
+    try {
+      MakeGait(gait, {{v.key, value}});
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          fmt::format("{}: [defaults.gait_settings.{}] {}", v.where, gait, e.what()));
+    }
+    out[v.key] = std::move(value);
+  }
+  return out;
+}
+
 namespace gait_internal {
 
 JointFrame JointInTorso(const Robot& robot, int joint_index) {

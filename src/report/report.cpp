@@ -250,8 +250,9 @@ Replay ReplayBest(const ReportRun& run, const ReplaySettings& settings) {
     episode.start_lying = task.episode.start_lying;
     episode.stop_on_fall = task.episode.stop_on_fall;
   }
+  const std::string gait_name = Get<std::string>(r, "gait", where + ": resolved");
   std::unique_ptr<Gait> gait =
-      MakeGait(Get<std::string>(r, "gait", where + ": resolved"), gait_settings);
+      MakeGait(gait_name, RobotGaitSettings(gait_name, *out.robot, gait_settings));
   episode.duration = r.value("episode_s", e.value("duration", episode.duration));
   if (settings.seconds > 0) episode.duration = settings.seconds;
   episode.record = true;

@@ -560,7 +560,8 @@ class RobotLoader {
       const toml::table* t = dn->as_table();
       if (!t) Fail("'defaults' must be a table", dn);
       CheckKeys(*t, "defaults",
-                {"gait", "fitness", "optimizer", "episode_s", "start", "bounds", "realism"});
+                {"gait", "fitness", "optimizer", "episode_s", "start", "bounds", "gait_settings",
+                 "realism"});
       robot_->defaults_.gait = String(*t, "defaults", "gait", false);
       robot_->defaults_.fitness = String(*t, "defaults", "fitness", false);
       robot_->defaults_.optimizer = String(*t, "defaults", "optimizer", false);
@@ -570,6 +571,7 @@ class RobotLoader {
       }
       ReadStart(*t);
       ReadBounds(*t);
+      ReadGaitSettings(*t);
       ReadRealism(*t);
     }
     robot_->total_mass_ = mj_getTotalmass(m_);
@@ -866,6 +868,30 @@ class RobotLoader {
             const std::string& key, const toml::node&, const std::string& where) {
           robot_->defaults_.start[gait].push_back({key, Number(values, section, key, 0), where});
         });
+  }
+
+  // [defaults.gait_settings.GAIT]: key = a number, true/false or a string, checked against the
+  // gait when a run uses it (gait.cpp's RobotGaitSettings).
+  void ReadGaitSettings(const toml::table& defaults) {
+    ReadGaitTables(defaults, "gait_settings",
+                   [&](const std::string& gait, const std::string& section, const toml::table&,
+                       const std::string& key, const toml::node& v, const std::string& where) {
+                     GaitSettingValue g{key, int64_t{0}, where};
+                     if (const auto i = v.value_exact<int64_t>()) {
+                       g.value = *i;
+                     } else if (const auto x = v.value_exact<double>()) {
+                       g.value = *x;
+                     } else if (const auto b = v.value_exact<bool>()) {
+                       g.value = *b;
+                     } else if (const auto str = v.value_exact<std::string>()) {
+                       g.value = *str;
+                     } else {
+                       Fail(fmt::format("{}'{}' must be a number, true/false or a string",
+                                        Section(section), key),
+                            &v);
+                     }
+                     robot_->defaults_.gait_settings[gait].push_back(std::move(g));
+                   });
   }
 
   // [defaults.bounds.GAIT]: parameter = [lo, hi].

@@ -174,6 +174,20 @@ TEST(LearnTest, RobotRealismDefaultsYieldToTheRun) {
   EXPECT_EQ(ResolveLearn(darwin).task.fitness->settings()["max_limit_share"], 0.1);
 }
 
+// robot.toml's [defaults.gait_settings] makes the gait unless the run sets the key, and the run
+// records what it used.
+TEST(LearnTest, RobotGaitSettingsYieldToTheRunAndAreRecorded) {
+  LearnConfig config = Tiny(1);  // the quadruped, oscillator
+  EXPECT_EQ(ResolveLearn(config).gait_settings, (nlohmann::json{{"shape", 1.0}}));
+  config.Set("gait.shape=0");
+  EXPECT_EQ(ResolveLearn(config).gait_settings, (nlohmann::json{{"shape", 0.0}}));
+  LearnConfig darwin = Tiny(1);
+  darwin.robot = "darwin";  // none: seed 002's sine
+  EXPECT_EQ(ResolveLearn(darwin).gait_settings, nlohmann::json::object());
+  const LearnResult result = Learn(Tiny(1));
+  EXPECT_EQ(result.config["resolved"]["gait_settings"], (nlohmann::json{{"shape", 1.0}}));
+}
+
 // Issue #4: resuming from the checkpoint of generation g gives, bit for bit, the genomes, the
 // fitness and the best of the run never interrupted.
 TEST(LearnResumeTest, ResumingFromAGenerationIsBitIdenticalToTheRunNeverInterrupted) {

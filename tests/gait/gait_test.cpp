@@ -1,5 +1,5 @@
-// The gait registry, the robot's designed starting genomes ([defaults.start.GAIT]) and its
-// search bounds ([defaults.bounds.GAIT]).
+// The gait registry, the robot's designed starting genomes ([defaults.start.GAIT]), its
+// search bounds ([defaults.bounds.GAIT]) and its gait settings ([defaults.gait_settings.GAIT]).
 #include "evogait/gait.hpp"
 
 #include <gtest/gtest.h>
@@ -120,6 +120,48 @@ TEST(StartingSpace, BadBoundsAreRefused) {
       "robot.toml:" + line +
           ": [defaults.bounds.oscillator] 'period_s' must be [lo, hi] with lo < hi, got [0.8, "
           "0.4]");
+}
+
+// robot.toml's gait settings apply to their gait only, under what the run sets.
+TEST(RobotGaitSettings, DefaultsFillInUnderTheRunsOwnSettings) {
+  const auto robot = TinyWith(
+      "[defaults.gait_settings.oscillator]\nshape = 0.5\nsymmetry = \"none\"\n"
+      "[defaults.gait_settings.fourier]\nharmonics = 2\n");
+  EXPECT_EQ(RobotGaitSettings("oscillator", *robot, nlohmann::json::object()),
+            (nlohmann::json{{"shape", 0.5}, {"symmetry", "none"}}));
+  EXPECT_EQ(RobotGaitSettings("oscillator", *robot, {{"shape", 0.9}}),
+            (nlohmann::json{{"shape", 0.9}, {"symmetry", "none"}}));
+  EXPECT_EQ(RobotGaitSettings("fourier", *robot, nlohmann::json::object()),
+            (nlohmann::json{{"harmonics", 2}}));
+  EXPECT_EQ(RobotGaitSettings("cpg", *robot, {{"x", 1}}), (nlohmann::json{{"x", 1}}));
+  const auto plain = Robot::FromStrings(test::TinyMjcf(), test::kTinyToml);
+  EXPECT_EQ(RobotGaitSettings("oscillator", *plain, nlohmann::json::object()),
+            nlohmann::json::object());
+}
+
+// A default the gait refuses names the file and line; so does an unknown gait or a value that
+// is not a number, true/false or a string.
+TEST(RobotGaitSettings, BadDefaultsNameTheFileAndLine) {
+  const std::string head = std::string(test::kTinyToml) + "[defaults.gait_settings.oscillator]\n";
+  const std::string line =
+      std::to_string(1 + static_cast<int>(std::count(head.begin(), head.end(), '\n')));
+  const auto robot = TinyWith("[defaults.gait_settings.oscillator]\nshape = 2.0\n");
+  EXPECT_EQ(test::ErrorOf([&] { RobotGaitSettings("oscillator", *robot, {}); }),
+            "robot.toml:" + line +
+                ": [defaults.gait_settings.oscillator] oscillator: setting 'shape' must be in [0, "
+                "1], got 2");
+  // The run's own value replaces the bad default, which is then not checked.
+  EXPECT_EQ(RobotGaitSettings("oscillator", *robot, {{"shape", 0.3}}),
+            (nlohmann::json{{"shape", 0.3}}));
+  const auto typo = TinyWith("[defaults.gait_settings.oscilator]\nshape = 0.5\n");
+  EXPECT_EQ(test::ErrorOf([&] { RobotGaitSettings("oscillator", *typo, {}); }),
+            "robot.toml:" + line +
+                ": [defaults.gait_settings.oscilator]: unknown gait 'oscilator'; valid: "
+                "command-string, cpg, fourier, keyframes, locus, oscillator");
+  EXPECT_EQ(test::ErrorOf([&] { TinyWith("[defaults.gait_settings.oscillator]\nshape = [1]\n"); }),
+            "robot.toml:" + line +
+                ": [defaults.gait_settings.oscillator] 'shape' must be a number, true/false or a "
+                "string");
 }
 
 }  // namespace

@@ -45,7 +45,7 @@ TEST(Gaits, UnknownSettingsRefused) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(),
                  "oscillator: unknown setting 'period'; valid: amplitude_share, offset_share, "
-                 "period_init_s, period_max_s, period_min_s, symmetry");
+                 "period_init_s, period_max_s, period_min_s, shape, symmetry");
   }
   try {
     MakeGait("oscillator", {{"period_min_s", 0}});
@@ -148,6 +148,46 @@ TEST(Oscillator, DarwinDecodesEquation3WithSymmetry) {
     for (const char* held : {"j_pelvis_l", "j_pelvis_r", "j_elbow_l", "j_elbow_r", "j_pan"}) {
       EXPECT_EQ(q[J(*robot, held)], robot->joints()[J(*robot, held)].standing) << held;
     }
+  }
+}
+
+// shape k bends each sine into asin(k sin x) / asin(k): the same offset, peaks, zero crossings
+// and symmetry; k = 1 is a triangle wave, linear between its peaks.
+TEST(Oscillator, ShapeStraightensTheSineIntoATriangle) {
+  const auto robot = gait_test::Darwin();
+  Genome g = MakeGait("oscillator")->Space(*robot).Initial();
+  g[3 * 2] = 0.1;      // hip pitch C
+  g[3 * 2 + 1] = 0.4;  // A
+  g[3 * 2 + 2] = 0.3;  // phi
+  g[18] = 0.8;         // T
+  const int l = J(*robot, "j_hip_pitch_l"), r = J(*robot, "j_hip_pitch_r");
+  const double sl = robot->joints()[l].standing, sr = robot->joints()[r].standing;
+  const auto triangle = MakeGait("oscillator", {{"shape", 1.0}})->Controller(*robot, g);
+  const auto bent = MakeGait("oscillator", {{"shape", 0.9}})->Controller(*robot, g);
+  const auto sine = MakeGait("oscillator", {{"shape", 0.0}})->Controller(*robot, g);
+  const auto plain = MakeGait("oscillator")->Controller(*robot, g);
+  for (double t : {0.0, 0.05, 0.17, 0.4, 0.61, 1.3}) {
+    const double x = 2 * kPi * t / 0.8 + 0.3;
+    // The triangle wave of x: peaks +-1 at x = pi/2 + n pi, linear in between.
+    const double tri = 2 / kPi * std::asin(std::sin(x));
+    const double tri_later = 2 / kPi * std::asin(std::sin(x - kPi));
+    EXPECT_NEAR(TargetsAt(*triangle, *robot, t)[l], sl + 0.1 + 0.4 * tri, 1e-12) << t;
+    EXPECT_NEAR(TargetsAt(*triangle, *robot, t)[r], sr + 0.1 + 0.4 * tri_later, 1e-12) << t;
+    EXPECT_NEAR(TargetsAt(*bent, *robot, t)[l],
+                sl + 0.1 + 0.4 * std::asin(0.9 * std::sin(x)) / std::asin(0.9), 1e-12)
+        << t;
+    // 0 is seed 002 eq. (3) exactly, and the default.
+    EXPECT_NEAR(TargetsAt(*sine, *robot, t)[l], sl + 0.1 + 0.4 * std::sin(x), 1e-12) << t;
+    EXPECT_EQ(TargetsAt(*plain, *robot, t), TargetsAt(*sine, *robot, t)) << t;
+  }
+  // Halfway between a zero crossing and a peak the triangle is at half its amplitude.
+  const double quarter_peak = (kPi / 4 - 0.3) * 0.8 / (2 * kPi);
+  EXPECT_NEAR(TargetsAt(*triangle, *robot, quarter_peak)[l], sl + 0.1 + 0.2, 1e-12);
+  try {
+    MakeGait("oscillator", {{"shape", 1.5}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "oscillator: setting 'shape' must be in [0, 1], got 1.5");
   }
 }
 

@@ -86,7 +86,7 @@ TEST(Robot, DefaultsRefuseUnknownKeysAndReadStartTables) {
   const std::string typo = std::string(test::kTinyToml) + "[defaults.strat.oscillator]\nx = 1\n";
   const std::string error = ErrorOf(test::TinyMjcf(), typo);
   EXPECT_NE(error.find("[defaults] unknown key 'strat' (known: gait, fitness, optimizer, "
-                       "episode_s, start, bounds, realism)"),
+                       "episode_s, start, bounds, gait_settings, realism)"),
             std::string::npos)
       << error;
   const std::string toml =
