@@ -22,7 +22,8 @@
 //   steady speed and turns quickly, where a sine crosses the middle pi/2 times faster than its
 //   mean. A position servo is at full drive whenever the target runs ahead of it by more than
 //   its proportional band, so for the same stroke and period the triangle spends less time at
-//   the torque limit (measured on the quadruped: the realism limit lets it walk 10-15 % faster).
+//   the torque limit (on the quadruped, under the same limit, its learned trots walk 0.45-0.47
+//   m/s instead of the sine's 0.38-0.42).
 
 #include <fmt/format.h>
 
