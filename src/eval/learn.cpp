@@ -425,7 +425,7 @@ LearnSetup ResolveLearn(const LearnConfig& requested, std::shared_ptr<const Robo
   }
   // The start genome (a robot's designed gait, or --init-from's best) is worth evaluating as
   // it is: individual 0 of generation 0 (pycma's eval_initial_x). The quadruped's designed trot
-  // walks 0.167 m/s; CMA-ES's first samples around it score lower and take hundreds of
+  // walks 0.171 m/s; CMA-ES's first samples around it score lower and take hundreds of
   // evaluations to find that basin again.
   if (s.optimizer == "cmaes" && !s.optimizer_settings.contains("eval_initial")) {
     s.optimizer_settings["eval_initial"] = true;
