@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -75,9 +76,6 @@ struct StartValue {
   std::string where;      // "robots/x/robot.toml:12", for error messages
 };
 
-// One parameter's search bounds from robot.toml's [defaults.bounds.GAIT] table: a narrower
-// window than the gait's own (which follows the joint ranges), so a range widened for one
-// motion, say a get-up, does not change what the walk searches.
 // One gait setting from robot.toml's [defaults.gait_settings.GAIT] table: what `--set
 // gait.KEY=VALUE` sets, for this robot unless the run sets it.
 struct GaitSettingValue {
@@ -86,6 +84,9 @@ struct GaitSettingValue {
   std::string where;
 };
 
+// One parameter's search bounds from robot.toml's [defaults.bounds.GAIT] table: a narrower
+// window than the gait's own (which follows the joint ranges), so a range widened for one
+// motion, say a get-up, does not change what the walk searches.
 struct BoundsValue {
   std::string parameter;
   double lo = 0, hi = 0;  // in the gait's own units
