@@ -18,6 +18,8 @@ function fmt(v) {
   if (typeof v === 'number') return Number.isInteger(v) ? String(v) : String(Number(v.toPrecision(5)));
   if (typeof v === 'boolean') return v ? 'yes' : 'no';
   if (v === null || v === undefined) return '';
+  // Per-foot and per-servo shares: the numbers, rounded like the others.
+  if (Array.isArray(v) && v.every((x) => typeof x === 'number')) return v.map(fmt).join(', ');
   return typeof v === 'object' ? JSON.stringify(v) : String(v);
 }
 
