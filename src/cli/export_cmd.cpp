@@ -24,8 +24,9 @@ namespace fs = std::filesystem;
 std::string CsvField(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
-  if (!v.is_string()) return v.dump();
-  const std::string s = v.get<std::string>();
+  // Numbers as JSON writes them; anything else (a string) quoted when it needs to be.
+  if (v.is_number()) return v.dump();
+  const std::string s = v.is_string() ? v.get<std::string>() : v.dump();
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -53,8 +54,19 @@ nlohmann::json IndividualJson(const StoredIndividual& s, const std::vector<std::
           {"genome", genome},     {"normalized", s.normalized}, {"metrics", s.metrics}};
 }
 
-// One row per object, its nested objects flattened into dotted columns (metrics.mean_speed,
-// genome.hip_amp, flags.fell, stats.sigma).
+// Nested objects and arrays as dotted columns, at any depth: metrics.mean_speed, flags.fell,
+// genome.period_s, metrics.servo_limit_share.11.
+void Flatten(const std::string& prefix, const nlohmann::json& v, nlohmann::json& out) {
+  if (v.is_object()) {
+    for (const auto& [k, x] : v.items()) Flatten(prefix.empty() ? k : prefix + "." + k, x, out);
+  } else if (v.is_array()) {
+    for (size_t i = 0; i < v.size(); ++i) Flatten(fmt::format("{}.{}", prefix, i), v[i], out);
+  } else {
+    out[prefix] = v;
+  }
+}
+
+// One row per object, its nested objects and arrays flattened into dotted columns.
 std::string Csv(const std::vector<nlohmann::json>& rows) {
   // Identity first, then the rest by name.
   std::vector<std::string> columns = {"id", "generation", "index", "fitness"};
@@ -62,15 +74,7 @@ std::string Csv(const std::vector<nlohmann::json>& rows) {
   std::vector<nlohmann::json> flat;
   for (const nlohmann::json& r : rows) {
     nlohmann::json f = nlohmann::json::object();
-    for (const auto& [k, v] : r.items()) {
-      if (v.is_object()) {
-        for (const auto& [k2, v2] : v.items()) f[k + "." + k2] = v2;
-      } else if (v.is_array()) {
-        for (size_t i = 0; i < v.size(); ++i) f[fmt::format("{}.{}", k, i)] = v[i];
-      } else {
-        f[k] = v;
-      }
-    }
+    Flatten("", r, f);
     for (const auto& [k, v] : f.items()) {
       if (seen.insert(k).second) columns.push_back(k);
     }

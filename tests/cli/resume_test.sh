@@ -47,6 +47,21 @@ grep -q '"genome_vector"' "$out" || { echo "FAIL show --json best genome"; fail=
 check export-csv 0 "$bin" export 1 --db "$db" --format csv -o "$work/csv"
 [ "$(wc -l <"$work/csv/individuals.csv")" = 26 ] || { echo "FAIL export individuals.csv"; fail=1; }
 [ -s "$work/csv/generations.csv" ] || { echo "FAIL export generations.csv"; fail=1; }
+# Every row as wide as the header: per-foot and per-servo lists are columns of their own
+# (metrics.servo_limit_share.0 ...), not comma-separated lists inside one field.
+python3 - "$work/csv" <<'PY' || { echo "FAIL export csv rows"; fail=1; }
+import csv, sys
+for name in ("individuals.csv", "generations.csv"):
+    rows = list(csv.reader(open(f"{sys.argv[1]}/{name}")))
+    bad = [i for i, r in enumerate(rows) if len(r) != len(rows[0])]
+    assert not bad, f"{name}: rows {bad[:5]} are not {len(rows[0])} wide"
+head = next(csv.reader(open(f"{sys.argv[1]}/individuals.csv")))
+for column in ("metrics.servo_limit_share.0", "metrics.servo_limit_share.11",
+               "metrics.foot_contact_share.3", "genome.period_s"):
+    assert column in head, column
+row = next(csv.DictReader(open(f"{sys.argv[1]}/individuals.csv")))
+assert 0 <= float(row["metrics.servo_limit_share.0"]) <= 1, row["metrics.servo_limit_share.0"]
+PY
 check export-json 0 "$bin" export 1 --db "$db" --format json -o "$work/run1.json"
 grep -q '"individuals"' "$work/run1.json" || { echo "FAIL export json"; fail=1; }
 check export-bad-format 2 "$bin" export 1 --db "$db" --format xls
