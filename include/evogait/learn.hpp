@@ -76,8 +76,14 @@ struct GenerationReport {
   double generation_best = 0, generation_mean = 0, generation_sd = 0;
   double wall_s = 0;
   double evaluations_per_s = 0;
-  Stats stats;  // the optimizer's counters
+  double sim_s = 0;  // live runs: simulated robot time so far (0 otherwise)
+  Stats stats;       // the optimizer's counters
 };
+
+// Seconds until the first stop that can be foreseen: the evaluation budget at the current rate,
+// a live run's simulated-time stop at its simulated seconds per wall second, the time limit.
+// 0 when nothing is known yet.
+double EstimatedSecondsLeft(const GenerationReport& report, const LearnConfig& config);
 
 struct LearnResult {
   std::string robot, gait, optimizer, fitness;

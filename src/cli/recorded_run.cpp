@@ -102,13 +102,10 @@ RecordedRun RunRecorded(const LearnConfig& config, RunStore* store, const std::s
   RecordedRun run;
   run.run_id = run_id;
   const bool tty = isatty(fileno(stderr));
-  const int64_t budget = config.budget > 0 ? config.budget : LearnConfig::kDefaultBudget;
   LearnHooks hooks;
   hooks.resume = resume;
   hooks.progress = [&](const GenerationReport& r) {
-    const double eta = r.evaluations_per_s > 0
-                           ? std::max<double>(0, budget - r.evaluations) / r.evaluations_per_s
-                           : 0;
+    const double eta = EstimatedSecondsLeft(r, config);
     const std::string line = fmt::format(
         "gen {:4d}  evals {:6d}  best {:8.4f}  speed {:6.3f} m/s  {:6.1f} evals/s  eta {:5.0f} s",
         r.generation, r.evaluations, r.best_fitness, r.best_speed, r.evaluations_per_s, eta);

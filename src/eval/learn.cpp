@@ -348,6 +348,22 @@ LearnLoopState LearnLoopState::FromJson(const nlohmann::json& j) {
   return s;
 }
 
+double EstimatedSecondsLeft(const GenerationReport& report, const LearnConfig& config) {
+  const int64_t budget = config.budget > 0 ? config.budget : LearnConfig::kDefaultBudget;
+  double left = report.evaluations_per_s > 0
+                    ? std::max<double>(0, budget - report.evaluations) / report.evaluations_per_s
+                    : 0;
+  // A live run is mostly stopped by --sim-time, which the evaluation rate says nothing about.
+  if (config.live.enabled && config.live.sim_time > 0 && report.sim_s > 0 && report.wall_s > 0) {
+    const double sim_left = std::max(0.0, config.live.sim_time - report.sim_s);
+    const double by_sim = sim_left / (report.sim_s / report.wall_s);
+    left = left > 0 ? std::min(left, by_sim) : by_sim;
+  }
+  if (config.time_limit > 0)
+    left = std::min(left, std::max(0.0, config.time_limit - report.wall_s));
+  return left;
+}
+
 std::shared_ptr<const Robot> RobotFromTexts(const std::string& name, const std::string& model_text,
                                             const std::string& toml_text) {
   if (toml_text.empty()) return Robot::FromModelString(model_text, name);
@@ -585,6 +601,7 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
     const double own_s = loop.wall_s - wall_before;
     const int64_t own_evals = loop.evaluations - (resume ? resume->loop.evaluations : 0);
     report.evaluations_per_s = own_s > 0 ? own_evals / own_s : 0;
+    if (live) report.sim_s = live->counters().sim_time_s;
     report.stats = optimizer->stats();
     result.log.push_back(report);
     if (hooks.progress) hooks.progress(report);

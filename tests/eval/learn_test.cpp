@@ -174,6 +174,31 @@ TEST(LearnTest, RobotRealismDefaultsYieldToTheRun) {
   EXPECT_EQ(ResolveLearn(darwin).task.fitness->settings()["max_limit_share"], 0.1);
 }
 
+// The progress line's ETA: the budget at the evaluation rate, or sooner a live run's --sim-time
+// at its simulated seconds per wall second, or the time limit.
+TEST(LearnTest, EstimatedSecondsLeftForeseesTheFirstStop) {
+  LearnConfig c;
+  c.budget = 1000;
+  GenerationReport r;
+  EXPECT_EQ(EstimatedSecondsLeft(r, c), 0);  // no rate yet
+  r.evaluations = 200;
+  r.evaluations_per_s = 20;
+  r.wall_s = 10;
+  EXPECT_DOUBLE_EQ(EstimatedSecondsLeft(r, c), 40);  // 800 evaluations at 20 per s
+  c.time_limit = 25;
+  EXPECT_DOUBLE_EQ(EstimatedSecondsLeft(r, c), 15);
+  c.time_limit = 0;
+  c.live.enabled = true;
+  c.live.sim_time = 300;
+  r.sim_s = 100;  // 10 simulated s per wall s: 200 s of simulation left take 20 s
+  EXPECT_DOUBLE_EQ(EstimatedSecondsLeft(r, c), 20);
+  r.sim_s = 20;  // 2 per wall s: 140 s, after the budget's 40
+  EXPECT_DOUBLE_EQ(EstimatedSecondsLeft(r, c), 40);
+  c.live.sim_time = 0;  // no simulated-time stop
+  r.sim_s = 100;
+  EXPECT_DOUBLE_EQ(EstimatedSecondsLeft(r, c), 40);
+}
+
 // robot.toml's [defaults.gait_settings] makes the gait unless the run sets the key, and the run
 // records what it used.
 TEST(LearnTest, RobotGaitSettingsYieldToTheRunAndAreRecorded) {
