@@ -220,11 +220,13 @@ void ApplyReferenceFrom(LearnConfig& config, const std::string& run, const std::
                    });
   std::vector<Genome> reference;
   std::vector<int64_t> ids;
+  double worst = 0;  // the fitness of the last one taken
   for (const StoredIndividual& ind : all) {
     if (static_cast<int64_t>(reference.size()) >= want) break;
     if (std::find(reference.begin(), reference.end(), ind.genome) != reference.end()) continue;
     reference.push_back(ind.genome);
     ids.push_back(ind.id);
+    worst = ind.fitness;
   }
   if (reference.size() < 2) {
     throw std::invalid_argument(fmt::format(
@@ -237,10 +239,7 @@ void ApplyReferenceFrom(LearnConfig& config, const std::string& run, const std::
   config.reference_names = from.parameter_names;
   std::cerr << fmt::format(
       "reference: run {}'s best {} distinct individuals (ids {}; fitness {:.4f} to {:.4f})\n", id,
-      reference.size(), fmt::join(ids, ", "), all.front().fitness,
-      std::find_if(all.begin(), all.end(), [&](const StoredIndividual& s) {
-        return s.id == ids.back();
-      })->fitness);
+      reference.size(), fmt::join(ids, ", "), all.front().fitness, worst);
 }
 
 bool IsRunFolder(const std::string& arg) {

@@ -305,6 +305,23 @@ nlohmann::json LearnResult::Summary() const {
 
 namespace {
 
+std::vector<std::string> ParameterNames(const SearchSpace& space) {
+  std::vector<std::string> names;
+  for (const Parameter& p : space.parameters()) names.push_back(p.name);
+  return names;
+}
+
+// --init-from and --reference-from bring genomes of a recorded run: they fit this run only when
+// its gait on its robot has the same parameters in the same order.
+void CheckRecordedParameters(const std::string& option, int64_t run, const std::string& genomes,
+                             const std::vector<std::string>& recorded, const LearnSetup& s) {
+  const std::vector<std::string> names = ParameterNames(s.space);
+  if (names == recorded) return;
+  throw std::invalid_argument(fmt::format(
+      "{}: run {}'s {} parameters ({}), this run's gait '{}' on '{}' has ({})", option, run,
+      genomes, fmt::join(recorded, ", "), s.gait, s.robot->name(), fmt::join(names, ", ")));
+}
+
 nlohmann::json EvaluationToJson(const Evaluation& e) {
   return {{"fitness", e.fitness},
           {"flags", e.flags.ToJson()},
@@ -408,15 +425,7 @@ LearnSetup ResolveLearn(const LearnConfig& requested, std::shared_ptr<const Robo
     // --init-from: the recorded best becomes every parameter's initial value, which is where
     // CMA-ES puts its mean and the GA family its first individual (seed 002 4.2 refines a
     // marginally stable individual this way).
-    std::vector<std::string> names;
-    for (const Parameter& p : s.space.parameters()) names.push_back(p.name);
-    if (names != config.initial_names) {
-      throw std::invalid_argument(fmt::format(
-          "--init-from: run {}'s genome has parameters ({}), this run's gait '{}' on '{}' has "
-          "({})",
-          config.init_from, fmt::join(config.initial_names, ", "), s.gait, robot->name(),
-          fmt::join(names, ", ")));
-    }
+    CheckRecordedParameters("--init-from", config.init_from, "genome has", config.initial_names, s);
     if (s.optimizer == "micro-ga" || s.optimizer == "musga" || s.optimizer == "micro-ais") {
       throw std::invalid_argument(
           fmt::format("--init-from: optimizer '{}' starts from random bit strings and has no "
@@ -452,15 +461,8 @@ LearnSetup ResolveLearn(const LearnConfig& requested, std::shared_ptr<const Robo
           "--reference-from: optimizer '{}' has no reference population; use directed-ga",
           s.optimizer));
     }
-    std::vector<std::string> names;
-    for (const Parameter& p : s.space.parameters()) names.push_back(p.name);
-    if (names != config.reference_names) {
-      throw std::invalid_argument(fmt::format(
-          "--reference-from: run {}'s genomes have parameters ({}), this run's gait '{}' on '{}' "
-          "has ({})",
-          config.reference_from, fmt::join(config.reference_names, ", "), s.gait, robot->name(),
-          fmt::join(names, ", ")));
-    }
+    CheckRecordedParameters("--reference-from", config.reference_from, "genomes have",
+                            config.reference_names, s);
   }
   // directed-ga's reference is given in gait units and searched in the unit box, as every
   // optimizer is; a malformed one is passed on as it is for directed-ga to name.
@@ -502,7 +504,7 @@ LearnResult Learn(const LearnConfig& config, const LearnHooks& hooks) {
   result.gait_model = setup.task.gait;
   const int64_t budget = setup.budget;
   const SearchSpace& space = setup.space;
-  for (const Parameter& p : space.parameters()) result.parameter_names.push_back(p.name);
+  result.parameter_names = ParameterNames(space);
   // Optimizers search the unit box, so that sigma0 and mutation widths mean the same on every
   // gait (issue #3: "parameters normalized to [0, 1] by their bounds").
   const SearchSpace unit = space.Normalized();

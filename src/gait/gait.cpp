@@ -6,6 +6,7 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 
 #include "gait_internal.hpp"
@@ -101,6 +102,15 @@ void CheckGaitNames(const std::string& kind, const std::string& where, const std
   }
 }
 
+// Every gait a [defaults.KIND.GAIT] table names, each at its first value's line.
+template <typename Value>
+void CheckGaitNames(const std::string& kind,
+                    const std::map<std::string, std::vector<Value>>& tables) {
+  for (const auto& [name, values] : tables) {
+    CheckGaitNames(kind, values.empty() ? "robot.toml" : values.front().where, name);
+  }
+}
+
 Parameter& Named(std::vector<Parameter>& params, const std::string& kind, const std::string& where,
                  const Gait& gait, const Robot& robot, const std::string& name) {
   auto p = std::find_if(params.begin(), params.end(),
@@ -119,12 +129,8 @@ Parameter& Named(std::vector<Parameter>& params, const std::string& kind, const 
 
 SearchSpace StartingSpace(const Gait& gait, const Robot& robot) {
   const RobotDefaults& defaults = robot.defaults();
-  for (const auto& [name, values] : defaults.start) {
-    CheckGaitNames("start", values.empty() ? "robot.toml" : values.front().where, name);
-  }
-  for (const auto& [name, values] : defaults.bounds) {
-    CheckGaitNames("bounds", values.empty() ? "robot.toml" : values.front().where, name);
-  }
+  CheckGaitNames("start", defaults.start);
+  CheckGaitNames("bounds", defaults.bounds);
   SearchSpace space = gait.Space(robot);
   const auto bounds = defaults.bounds.find(gait.name());
   const auto start = defaults.start.find(gait.name());
@@ -164,9 +170,7 @@ SearchSpace StartingSpace(const Gait& gait, const Robot& robot) {
 nlohmann::json RobotGaitSettings(const std::string& gait, const Robot& robot,
                                  const nlohmann::json& requested) {
   const RobotDefaults& defaults = robot.defaults();
-  for (const auto& [name, values] : defaults.gait_settings) {
-    CheckGaitNames("gait_settings", values.empty() ? "robot.toml" : values.front().where, name);
-  }
+  CheckGaitNames("gait_settings", defaults.gait_settings);
   nlohmann::json out = requested.is_null() ? nlohmann::json::object() : requested;
   const auto mine = defaults.gait_settings.find(gait);
   if (mine == defaults.gait_settings.end()) return out;
