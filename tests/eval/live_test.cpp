@@ -198,9 +198,7 @@ TEST(Live, DirectedGaRejectionsCostNoRobotTrial) {
 
 // aibo's robot.toml without its [getup] tables: a robot live must refuse.
 std::shared_ptr<const Robot> AiboWithoutGetups() {
-  LearnConfig c;
-  c.robot = "aibo";
-  const std::shared_ptr<const Robot> aibo = ResolveLearn(c).robot;
+  const std::shared_ptr<const Robot> aibo = Robot::Load("aibo");
   std::istringstream in(aibo->toml_text());
   std::string line, toml;
   bool skip = false;
