@@ -107,6 +107,12 @@ struct Metrics {
   // Per servo, in Robot::joints() order (0 for a servo with no torque limit): which servo caps
   // a gait shows here, not in the worst share alone.
   std::vector<double> servo_limit_share;
+  // Per servo, the mean of (motor torque / stall torque)^2: the motor's I^2 R heating as a share
+  // of being stalled the whole episode (1), what overheats a servo rather than brief full-drive
+  // bursts. Motor torque is the actuator force less the joint's damping torque, the servo
+  // model's back-EMF (docs/robot-toml.md); 0 for a servo with no torque limit.
+  std::vector<double> servo_heat;
+  double max_servo_heat = 0;  // the hottest servo's
   // Feet.
   double foot_clearance = 0;               // m, mean over swing phases of the highest foot lift
   double foot_slip_speed = 0;              // m/s, mean horizontal speed of feet in contact

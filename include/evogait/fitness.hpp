@@ -19,6 +19,9 @@ struct Realism {
   double min_clearance = 0.01;   // m, foot lift in swing below this is shuffling
   double max_slip = 0.05;        // m/s, mean foot speed in contact above this is sliding
   double max_limit_share = 0.1;  // share of time a servo may sit at its torque limit
+  // The hottest servo's Metrics::servo_heat allowed, mean (motor torque / stall torque)^2;
+  // 0 leaves heat out (the default: the share at the limit above is the rule).
+  double max_heat = 0;
   bool enabled = true;
 };
 

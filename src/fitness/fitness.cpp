@@ -34,7 +34,8 @@ RealismFactor Assess(const Metrics& m, const Realism& r) {
   out.crawling = crawl > r.crawl_share;
   out.shuffling = m.foot_clearance < r.min_clearance;
   out.sliding = m.foot_slip_speed > r.max_slip;
-  out.straining = m.torque_limit_share > r.max_limit_share;
+  const bool hot = r.max_heat > 0 && m.max_servo_heat > r.max_heat;
+  out.straining = m.torque_limit_share > r.max_limit_share || hot;
   double f = Penalty(Excess(crawl, r.crawl_share), 2.0);
   // Shuffling: the missing share of the clearance asked for, in [0, 1].
   if (out.shuffling && r.min_clearance > 0) {
@@ -43,6 +44,8 @@ RealismFactor Assess(const Metrics& m, const Realism& r) {
   f *= Penalty(Excess(m.foot_slip_speed, r.max_slip), 1.0);
   // A servo pinned at its limit overheats and strips gears on a real robot: as firm as crawling.
   f *= Penalty(Excess(m.torque_limit_share, r.max_limit_share), 4.0);
+  // A motor that heats past its continuous rating burns out however it got there: as firm.
+  if (hot) f *= Penalty(Excess(m.max_servo_heat, r.max_heat), 4.0);
   out.factor = f;
   return out;
 }
@@ -126,6 +129,7 @@ nlohmann::json Fitness::settings() const {
   j["min_clearance"] = realism_.min_clearance;
   j["max_slip"] = realism_.max_slip;
   j["max_limit_share"] = realism_.max_limit_share;
+  j["max_heat"] = realism_.max_heat;
   return j;
 }
 
@@ -143,6 +147,8 @@ Realism ReadRealism(SettingsReader& r, bool enabled) {
   r.CheckMin("max_slip", out.max_slip, 0);
   out.max_limit_share = r.Real("max_limit_share", out.max_limit_share);
   r.CheckRange("max_limit_share", out.max_limit_share, 0, 1);
+  out.max_heat = r.Real("max_heat", out.max_heat);
+  r.CheckMin("max_heat", out.max_heat, 0);
   return out;
 }
 

@@ -167,6 +167,7 @@ nlohmann::json Metrics::ToJson() const {
       {"peak_torque", FiniteOrNull(peak_torque)},
       {"torque_limit_share", FiniteOrNull(torque_limit_share)},
       {"mean_torque_limit_share", FiniteOrNull(mean_torque_limit_share)},
+      {"max_servo_heat", FiniteOrNull(max_servo_heat)},
       {"foot_clearance", FiniteOrNull(foot_clearance)},
       {"foot_slip_speed", FiniteOrNull(foot_slip_speed)},
       {"non_foot_contact", FiniteOrNull(non_foot_contact)},
@@ -180,6 +181,9 @@ nlohmann::json Metrics::ToJson() const {
   nlohmann::json servo = nlohmann::json::array();
   for (double v : servo_limit_share) servo.push_back(FiniteOrNull(v));
   j["servo_limit_share"] = std::move(servo);
+  nlohmann::json heat = nlohmann::json::array();
+  for (double v : servo_heat) heat.push_back(FiniteOrNull(v));
+  j["servo_heat"] = std::move(heat);
   return j;
 }
 
@@ -236,6 +240,12 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
       m.servo_limit_share.push_back(FromFiniteOrNull(s, nan));
     }
   }
+  // And before the heat.
+  if (j.contains("servo_heat")) {
+    for (const nlohmann::json& s : j.at("servo_heat"))
+      m.servo_heat.push_back(FromFiniteOrNull(s, nan));
+    m.max_servo_heat = optional_real("max_servo_heat");
+  }
   return m;
 }
 
@@ -256,6 +266,7 @@ struct Episode::Impl {
   std::vector<double> foot_start_x, foot_prev_x, foot_prev_y, swing_peak;
   std::vector<int8_t> vel_sign;
   std::vector<int64_t> at_limit;
+  std::vector<double> heat;  // sum over physics steps of (motor torque / stall torque)^2
 
   // The standing pose with the lowest robot geom on the floor (qpos0's x, y and orientation),
   // or lying: that orientation turned (the shortest way) so that the torso axis robot.toml's
@@ -329,6 +340,7 @@ Episode::Episode(std::shared_ptr<const Robot> robot) : robot_(std::move(robot)),
   s.commanded.resize(n);
   s.vel_sign.resize(n);
   s.at_limit.resize(n);
+  s.heat.resize(n);
   s.contact.resize(nf);
   s.prev_contact.resize(nf);
   s.in_swing.resize(nf);
@@ -501,6 +513,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   }
   std::fill(s.vel_sign.begin(), s.vel_sign.end(), int8_t{0});
   std::fill(s.at_limit.begin(), s.at_limit.end(), int64_t{0});
+  std::fill(s.heat.begin(), s.heat.end(), 0.0);
 
   Running roll, pitch, yaw, height;
   double roll_prev = 0, yaw_prev = 0, roll_unwrapped = 0, yaw_unwrapped = 0, yaw_start = 0;
@@ -728,7 +741,12 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
         out.energy += std::abs(force * d->actuator_velocity[a]) * ts;
         const double af = std::abs(force);
         out.peak_torque = std::max(out.peak_torque, af);
-        if (joints[i].torque > 0 && af >= kAtLimit * joints[i].torque) ++s.at_limit[i];
+        if (joints[i].torque > 0) {
+          if (af >= kAtLimit * joints[i].torque) ++s.at_limit[i];
+          const int dof = joints[i].dof_adr;
+          const double motor = (force - m->dof_damping[dof] * d->qvel[dof]) / joints[i].torque;
+          s.heat[i] += motor * motor;
+        }
       }
       if (check(t + (sub + 1) * ts)) {
         bad = true;
@@ -772,11 +790,14 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   double share_sum = 0;
   int limited = 0;
   out.servo_limit_share.assign(n, 0.0);
+  out.servo_heat.assign(n, 0.0);
   for (size_t i = 0; i < n; ++i) {
     if (joints[i].torque <= 0) continue;
     const double share =
         physics_steps > 0 ? static_cast<double>(s.at_limit[i]) / physics_steps : 0.0;
     out.servo_limit_share[i] = share;
+    out.servo_heat[i] = physics_steps > 0 ? s.heat[i] / static_cast<double>(physics_steps) : 0.0;
+    out.max_servo_heat = std::max(out.max_servo_heat, out.servo_heat[i]);
     out.torque_limit_share = std::max(out.torque_limit_share, share);
     share_sum += share;
     ++limited;
@@ -809,8 +830,12 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
                       &out.final_height_share,
                       &out.final_uprightness,
                       &out.final_posture,
-                      &out.best_posture}) {
+                      &out.best_posture,
+                      &out.max_servo_heat}) {
       if (!std::isfinite(*v)) *v = 0;
+    }
+    for (double& v : out.servo_heat) {
+      if (!std::isfinite(v)) v = 0;
     }
   }
   if (trajectory) {

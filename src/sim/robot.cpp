@@ -823,7 +823,7 @@ class RobotLoader {
     const toml::table* r = rn->as_table();
     if (!r) Fail("[defaults] 'realism' must be a table of [defaults.realism] limits", rn);
     CheckKeys(*r, "defaults.realism",
-              {"crawl_share", "min_clearance", "max_slip", "max_limit_share"});
+              {"crawl_share", "min_clearance", "max_slip", "max_limit_share", "max_heat"});
     for (auto&& [key, v] : *r) {
       const std::string k(key.str());
       const double x = Number(*r, "defaults.realism", k, 0);

@@ -132,8 +132,30 @@ TEST(FitnessTest, BadNamesAndSettingsAreNamed) {
   EXPECT_EQ(ErrorOf([] {
               MakeFitness("speed", {{"delta_max", 3}});
             }),
-            "speed: unknown setting 'delta_max'; valid: crawl_share, max_limit_share, max_slip, "
-            "min_clearance, realism");
+            "speed: unknown setting 'delta_max'; valid: crawl_share, max_heat, max_limit_share, "
+            "max_slip, min_clearance, realism");
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("speed", {{"max_heat", -0.1}});
+            }),
+            "speed: setting 'max_heat' must be >= 0, got -0.1");
+}
+
+// The heat limit is off unless set; set, a servo heating past it is straining, as firmly as one
+// at its limit too long.
+TEST(FitnessTest, HeatLimitPenalizesOnlyWhenSet) {
+  Metrics hot = Walk(2.0, 0.3);
+  hot.max_servo_heat = 0.3;
+  const double w = MakeFitness("distance-stability")->ScoreOne(Walk(2.0, 0.3));
+  EvaluationFlags flags;
+  EXPECT_EQ(MakeFitness("distance-stability")->ScoreOne(hot, &flags), w);
+  EXPECT_FALSE(flags.straining);
+  auto limited = MakeFitness("distance-stability", {{"max_heat", 0.2}});
+  // 0.3 against 0.2 allowed: an excess of half an allowance, weight 4.
+  EXPECT_DOUBLE_EQ(limited->ScoreOne(hot, &flags), w / (1 + 4 * 0.5));
+  EXPECT_TRUE(flags.straining);
+  hot.max_servo_heat = 0.2;
+  EXPECT_EQ(limited->ScoreOne(hot, &flags), w);
+  EXPECT_FALSE(flags.straining);
 }
 
 // Getting up: any get-up beats every failure, a sooner one scores more, and a robot that ends

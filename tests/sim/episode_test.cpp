@@ -130,6 +130,50 @@ TEST(Episode, DeterministicAndReusable) {
   EXPECT_GT(first.torque_limit_share, 0);  // the trot's fast swings reach the limit
 }
 
+// Heat counts what the motor delivers, not how hard it is driven: a stalled servo heats as if
+// stalled the whole time, one at full drive through fast swings far less than its share of
+// time at the limit, one holding a light robot up hardly at all.
+TEST(Episode, ServoHeatIsMotorTorqueSquaredNotDrive) {
+  EpisodeSettings settings;
+  settings.duration = 2;
+  settings.stop_on_fall = false;
+  Hold hold;
+
+  // A torso too heavy for the servos: the robot sinks onto its legs, the hips pushing at full
+  // drive and going nowhere.
+  test::TinyOptions heavy;
+  heavy.torso_mass = 20;
+  const auto sunk_robot = Tiny(heavy);
+  Episode sunk_episode(sunk_robot);
+  const Metrics sunk = sunk_episode.Run(hold, settings);
+  ASSERT_EQ(sunk.servo_heat.size(), sunk_robot->joints().size());
+  for (size_t i = 0; i < sunk.servo_heat.size(); ++i) {
+    if (!sunk_robot->joints()[i].name.ends_with("_hip")) continue;
+    EXPECT_GT(sunk.servo_limit_share[i], 0.95) << i;
+    EXPECT_NEAR(sunk.servo_heat[i], 1.0, 0.02) << i;
+  }
+  EXPECT_EQ(*std::max_element(sunk.servo_heat.begin(), sunk.servo_heat.end()), sunk.max_servo_heat);
+
+  // Servos with a back-EMF (damping = stall torque / no-load speed, as the built-in robots'),
+  // in a trot faster than they can follow.
+  test::TinyOptions servo;
+  servo.damping = 0.5 / (400 * std::numbers::pi / 180);
+  const auto robot = Tiny(servo);
+  Episode episode(robot);
+  Trot trot(*robot, 0.6, 0.25);
+  const Metrics fast = episode.Run(trot, settings);
+  ASSERT_EQ(fast.servo_heat.size(), robot->joints().size());
+  for (size_t i = 0; i < fast.servo_heat.size(); ++i) {
+    EXPECT_GT(fast.servo_limit_share[i], 0.5) << i;
+    EXPECT_LT(fast.servo_heat[i], 0.5 * fast.servo_limit_share[i]) << i;
+  }
+  EXPECT_EQ(Metrics::FromJson(fast.ToJson()).ToJson(), fast.ToJson());
+
+  const Metrics still = episode.Run(hold, settings);
+  EXPECT_GT(still.max_servo_heat, 0);
+  EXPECT_LT(still.max_servo_heat, 0.01);
+}
+
 TEST(Episode, StandingStillGoesNowhereAndDoesNotSink) {
   const auto robot = Tiny();
   EpisodeSettings settings;

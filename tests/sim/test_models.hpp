@@ -12,6 +12,7 @@ struct TinyOptions {
   std::string torso_euler = "0 0 0";  // initial torso orientation, degrees
   double kp = 4.0;                    // servo gain, N·m/rad
   double force = 0.5;                 // servo torque limit, N·m
+  double damping = 0.02;              // joint damping, N·m·s/rad (a servo's back-EMF)
   double timestep = 0.002;
   double torso_mass = 0.5;
   std::string extra_torso = "";  // more MJCF inside the torso body
@@ -55,7 +56,9 @@ inline std::string TinyMjcf(const TinyOptions& o = {}) {
       "  <option timestep=\"" +
       std::to_string(o.timestep) +
       "\"/>\n"
-      "  <default><joint damping=\"0.02\" armature=\"0.0005\"/>\n"
+      "  <default><joint damping=\"" +
+      std::to_string(o.damping) +
+      "\" armature=\"0.0005\"/>\n"
       "    <geom solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\" friction=\"1 0.005 "
       "0.0001\"/></default>\n"
       "  <worldbody>\n"
