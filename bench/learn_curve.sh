@@ -5,8 +5,8 @@
 # not recorded, to BUDGET evaluations (the first 1,801 are the default run's, genome for
 # genome); the table gives the evaluations and wall time until the best gait reaches each speed,
 # its speed at 1,800 and at the end, and whether it walks cleanly (fell, non-foot contact, worst
-# servo's share of time at its torque limit), then the medians. Add `bench throughput` beside it:
-# wall times follow the machine's MuJoCo speed.
+# servo's share of time at its torque limit, hottest servo's heat), then the medians. Add
+# `bench throughput` beside it: wall times follow the machine's MuJoCo speed.
 # usage: bench/learn_curve.sh EVOGAIT_BINARY [SEEDS="1 2 3 4 5"] [BUDGET=3000] [-- LEARN ARGS...]
 set -u
 bin="$1"
@@ -27,8 +27,8 @@ import csv, json, statistics, sys
 work, budget, seeds = sys.argv[1], int(sys.argv[2]), sys.argv[3:]
 speeds = (0.15, 0.30, 0.40, 0.45, 0.50)
 print(f"| seed | {' | '.join(f'{v:.2f} m/s' for v in speeds)} | best at 1,800 | at {budget:,} "
-      "| fell | non-foot contact | worst servo at its limit | wall time |")
-print("|---" * (len(speeds) + 7) + "|")
+      "| fell | non-foot contact | worst servo at its limit | hottest servo's heat | wall time |")
+print("|---" * (len(speeds) + 8) + "|")
 reach = {v: [] for v in speeds}
 at_1800, at_end = [], []
 for s in seeds:
@@ -44,9 +44,10 @@ for s in seeds:
     at_end.append(float(rows[-1]["best_speed_mps"]))
     print(f"| {s} | {' | '.join(cells)} | {at_1800[-1]:.3f} m/s | {at_end[-1]:.3f} m/s "
           f"| {'yes' if best['fell'] else 'no'} | {100 * best['non_foot_contact']:.1f} % "
-          f"| {100 * best['torque_limit_share']:.1f} % | {float(rows[-1]['wall_s']):.1f} s |")
+          f"| {100 * best['torque_limit_share']:.1f} % | {best.get('max_servo_heat', float('nan')):.2f} "
+          f"| {float(rows[-1]['wall_s']):.1f} s |")
 med = lambda xs: statistics.median(xs)
 cells = ["—" if med(reach[v]) == float("inf") else f"{med(reach[v]):.1f} s" for v in speeds]
-print(f"| median | {' | '.join(cells)} | {med(at_1800):.3f} m/s | {med(at_end):.3f} m/s | | | | |")
+print(f"| median | {' | '.join(cells)} | {med(at_1800):.3f} m/s | {med(at_end):.3f} m/s | | | | | |")
 PY
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
