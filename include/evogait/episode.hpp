@@ -113,6 +113,9 @@ struct Metrics {
   // model's back-EMF (docs/robot-toml.md); 0 for a servo with no torque limit.
   std::vector<double> servo_heat;
   double max_servo_heat = 0;  // the hottest servo's
+  // Per servo, the share of time its motor torque (as for the heat) is at its stall torque:
+  // stalled, or braking a fast swing at full reverse drive. Full drive while moving is not.
+  std::vector<double> servo_stall_share;
   // Feet.
   double foot_clearance = 0;               // m, mean over swing phases of the highest foot lift
   double foot_slip_speed = 0;              // m/s, mean horizontal speed of feet in contact

@@ -184,6 +184,9 @@ nlohmann::json Metrics::ToJson() const {
   nlohmann::json heat = nlohmann::json::array();
   for (double v : servo_heat) heat.push_back(FiniteOrNull(v));
   j["servo_heat"] = std::move(heat);
+  nlohmann::json stall = nlohmann::json::array();
+  for (double v : servo_stall_share) stall.push_back(FiniteOrNull(v));
+  j["servo_stall_share"] = std::move(stall);
   return j;
 }
 
@@ -245,6 +248,8 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
     for (const nlohmann::json& s : j.at("servo_heat"))
       m.servo_heat.push_back(FromFiniteOrNull(s, nan));
     m.max_servo_heat = optional_real("max_servo_heat");
+    for (const nlohmann::json& s : j.at("servo_stall_share"))
+      m.servo_stall_share.push_back(FromFiniteOrNull(s, nan));
   }
   return m;
 }
@@ -266,7 +271,8 @@ struct Episode::Impl {
   std::vector<double> foot_start_x, foot_prev_x, foot_prev_y, swing_peak;
   std::vector<int8_t> vel_sign;
   std::vector<int64_t> at_limit;
-  std::vector<double> heat;  // sum over physics steps of (motor torque / stall torque)^2
+  std::vector<double> heat;      // sum over physics steps of (motor torque / stall torque)^2
+  std::vector<int64_t> stalled;  // physics steps with the motor torque at the stall torque
 
   // The standing pose with the lowest robot geom on the floor (qpos0's x, y and orientation),
   // or lying: that orientation turned (the shortest way) so that the torso axis robot.toml's
@@ -341,6 +347,7 @@ Episode::Episode(std::shared_ptr<const Robot> robot) : robot_(std::move(robot)),
   s.vel_sign.resize(n);
   s.at_limit.resize(n);
   s.heat.resize(n);
+  s.stalled.resize(n);
   s.contact.resize(nf);
   s.prev_contact.resize(nf);
   s.in_swing.resize(nf);
@@ -514,6 +521,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   std::fill(s.vel_sign.begin(), s.vel_sign.end(), int8_t{0});
   std::fill(s.at_limit.begin(), s.at_limit.end(), int64_t{0});
   std::fill(s.heat.begin(), s.heat.end(), 0.0);
+  std::fill(s.stalled.begin(), s.stalled.end(), int64_t{0});
 
   Running roll, pitch, yaw, height;
   double roll_prev = 0, yaw_prev = 0, roll_unwrapped = 0, yaw_unwrapped = 0, yaw_start = 0;
@@ -746,6 +754,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
           const int dof = joints[i].dof_adr;
           const double motor = (force - m->dof_damping[dof] * d->qvel[dof]) / joints[i].torque;
           s.heat[i] += motor * motor;
+          if (std::abs(motor) >= kAtLimit) ++s.stalled[i];
         }
       }
       if (check(t + (sub + 1) * ts)) {
@@ -791,6 +800,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   int limited = 0;
   out.servo_limit_share.assign(n, 0.0);
   out.servo_heat.assign(n, 0.0);
+  out.servo_stall_share.assign(n, 0.0);
   for (size_t i = 0; i < n; ++i) {
     if (joints[i].torque <= 0) continue;
     const double share =
@@ -798,6 +808,8 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     out.servo_limit_share[i] = share;
     out.servo_heat[i] = physics_steps > 0 ? s.heat[i] / static_cast<double>(physics_steps) : 0.0;
     out.max_servo_heat = std::max(out.max_servo_heat, out.servo_heat[i]);
+    out.servo_stall_share[i] =
+        physics_steps > 0 ? static_cast<double>(s.stalled[i]) / physics_steps : 0.0;
     out.torque_limit_share = std::max(out.torque_limit_share, share);
     share_sum += share;
     ++limited;

@@ -130,9 +130,10 @@ TEST(Episode, DeterministicAndReusable) {
   EXPECT_GT(first.torque_limit_share, 0);  // the trot's fast swings reach the limit
 }
 
-// Heat counts what the motor delivers, not how hard it is driven: a stalled servo heats as if
-// stalled the whole time, one at full drive through fast swings far less than its share of
-// time at the limit, one holding a light robot up hardly at all.
+// Heat and stall count what the motor delivers, not how hard it is driven: a stalled servo
+// heats as if stalled the whole time, one at full drive through fast swings far less than its
+// share of time at the limit (and is at its stall torque far less often), one holding a light
+// robot up hardly at all.
 TEST(Episode, ServoHeatIsMotorTorqueSquaredNotDrive) {
   EpisodeSettings settings;
   settings.duration = 2;
@@ -151,6 +152,7 @@ TEST(Episode, ServoHeatIsMotorTorqueSquaredNotDrive) {
     if (!sunk_robot->joints()[i].name.ends_with("_hip")) continue;
     EXPECT_GT(sunk.servo_limit_share[i], 0.95) << i;
     EXPECT_NEAR(sunk.servo_heat[i], 1.0, 0.02) << i;
+    EXPECT_GT(sunk.servo_stall_share[i], 0.9) << i;
   }
   EXPECT_EQ(*std::max_element(sunk.servo_heat.begin(), sunk.servo_heat.end()), sunk.max_servo_heat);
 
@@ -166,6 +168,7 @@ TEST(Episode, ServoHeatIsMotorTorqueSquaredNotDrive) {
   for (size_t i = 0; i < fast.servo_heat.size(); ++i) {
     EXPECT_GT(fast.servo_limit_share[i], 0.5) << i;
     EXPECT_LT(fast.servo_heat[i], 0.5 * fast.servo_limit_share[i]) << i;
+    EXPECT_LT(fast.servo_stall_share[i], 0.5 * fast.servo_limit_share[i]) << i;
   }
   EXPECT_EQ(Metrics::FromJson(fast.ToJson()).ToJson(), fast.ToJson());
 
