@@ -22,6 +22,9 @@ struct Realism {
   // The hottest servo's Metrics::servo_heat allowed, mean (motor torque / stall torque)^2;
   // 0 leaves heat out (the default: the share at the limit above is the rule).
   double max_heat = 0;
+  // Share of time the worst servo may sit at its stall torque (Metrics::servo_stall_share);
+  // 1 leaves it out (the default).
+  double max_stall_share = 1;
   bool enabled = true;
 };
 

@@ -136,7 +136,7 @@ struct RobotDefaults {
   // Gait settings by gait name, for example a waveform shape that suits this robot's servos.
   std::map<std::string, std::vector<GaitSettingValue>> gait_settings;
   // [defaults.realism]: the robot's own realism limits by fitness key (crawl_share,
-  // min_clearance, max_slip, max_limit_share, max_heat).
+  // min_clearance, max_slip, max_limit_share, max_heat, max_stall_share).
   std::map<std::string, double> realism;
 };
 

@@ -35,7 +35,11 @@ RealismFactor Assess(const Metrics& m, const Realism& r) {
   out.shuffling = m.foot_clearance < r.min_clearance;
   out.sliding = m.foot_slip_speed > r.max_slip;
   const bool hot = r.max_heat > 0 && m.max_servo_heat > r.max_heat;
-  out.straining = m.torque_limit_share > r.max_limit_share || hot;
+  const double stall = m.servo_stall_share.empty() ? 0.0
+                                                   : *std::max_element(m.servo_stall_share.begin(),
+                                                                       m.servo_stall_share.end());
+  const bool stalled = stall > r.max_stall_share;
+  out.straining = m.torque_limit_share > r.max_limit_share || hot || stalled;
   double f = Penalty(Excess(crawl, r.crawl_share), 2.0);
   // Shuffling: the missing share of the clearance asked for, in [0, 1].
   if (out.shuffling && r.min_clearance > 0) {
@@ -46,6 +50,7 @@ RealismFactor Assess(const Metrics& m, const Realism& r) {
   f *= Penalty(Excess(m.torque_limit_share, r.max_limit_share), 4.0);
   // A motor that heats past its continuous rating burns out however it got there: as firm.
   if (hot) f *= Penalty(Excess(m.max_servo_heat, r.max_heat), 4.0);
+  if (stalled) f *= Penalty(Excess(stall, r.max_stall_share), 4.0);
   out.factor = f;
   return out;
 }
@@ -130,6 +135,7 @@ nlohmann::json Fitness::settings() const {
   j["max_slip"] = realism_.max_slip;
   j["max_limit_share"] = realism_.max_limit_share;
   j["max_heat"] = realism_.max_heat;
+  j["max_stall_share"] = realism_.max_stall_share;
   return j;
 }
 
@@ -149,6 +155,8 @@ Realism ReadRealism(SettingsReader& r, bool enabled) {
   r.CheckRange("max_limit_share", out.max_limit_share, 0, 1);
   out.max_heat = r.Real("max_heat", out.max_heat);
   r.CheckMin("max_heat", out.max_heat, 0);
+  out.max_stall_share = r.Real("max_stall_share", out.max_stall_share);
+  r.CheckRange("max_stall_share", out.max_stall_share, 0, 1);
   return out;
 }
 

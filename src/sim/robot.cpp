@@ -823,11 +823,12 @@ class RobotLoader {
     const toml::table* r = rn->as_table();
     if (!r) Fail("[defaults] 'realism' must be a table of [defaults.realism] limits", rn);
     CheckKeys(*r, "defaults.realism",
-              {"crawl_share", "min_clearance", "max_slip", "max_limit_share", "max_heat"});
+              {"crawl_share", "min_clearance", "max_slip", "max_limit_share", "max_heat",
+               "max_stall_share"});
     for (auto&& [key, v] : *r) {
       const std::string k(key.str());
       const double x = Number(*r, "defaults.realism", k, 0);
-      const bool share = k == "crawl_share" || k == "max_limit_share";
+      const bool share = k == "crawl_share" || k == "max_limit_share" || k == "max_stall_share";
       if (x < 0 || (share && x > 1)) {
         Fail("[defaults.realism] '" + k + "' must be " + (share ? "in [0, 1]" : ">= 0") + ", got " +
                  Fmt(x),

@@ -133,7 +133,7 @@ TEST(FitnessTest, BadNamesAndSettingsAreNamed) {
               MakeFitness("speed", {{"delta_max", 3}});
             }),
             "speed: unknown setting 'delta_max'; valid: crawl_share, max_heat, max_limit_share, "
-            "max_slip, min_clearance, realism");
+            "max_slip, max_stall_share, min_clearance, realism");
   EXPECT_EQ(ErrorOf([] {
               MakeFitness("speed", {{"max_heat", -0.1}});
             }),
@@ -156,6 +156,23 @@ TEST(FitnessTest, HeatLimitPenalizesOnlyWhenSet) {
   hot.max_servo_heat = 0.2;
   EXPECT_EQ(limited->ScoreOne(hot, &flags), w);
   EXPECT_FALSE(flags.straining);
+}
+
+// So is the share of time at the stall torque, the worst servo's.
+TEST(FitnessTest, StallLimitPenalizesOnlyWhenSet) {
+  Metrics stuck = Walk(2.0, 0.3);
+  stuck.servo_stall_share = {0.02, 0.15, 0.0};
+  const double w = MakeFitness("distance-stability")->ScoreOne(Walk(2.0, 0.3));
+  EXPECT_EQ(MakeFitness("distance-stability")->ScoreOne(stuck), w);
+  auto limited = MakeFitness("distance-stability", {{"max_stall_share", 0.1}});
+  EvaluationFlags flags;
+  // 0.15 against 0.1 allowed: half an allowance, weight 4.
+  EXPECT_DOUBLE_EQ(limited->ScoreOne(stuck, &flags), w / (1 + 4 * 0.5));
+  EXPECT_TRUE(flags.straining);
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("speed", {{"max_stall_share", 1.5}});
+            }),
+            "speed: setting 'max_stall_share' must be in [0, 1], got 1.5");
 }
 
 // Getting up: any get-up beats every failure, a sooner one scores more, and a robot that ends

@@ -109,12 +109,16 @@ TEST(Robot, DefaultsRealismKeysAndValuesAreChecked) {
   EXPECT_EQ(ErrorOf(test::TinyMjcf(), toml),
             "robot.toml:" + std::to_string(LineOf(toml, "max_limit = 0.2")) +
                 ": [defaults.realism] unknown key 'max_limit' (known: crawl_share, min_clearance, "
-                "max_slip, max_limit_share, max_heat)");
+                "max_slip, max_limit_share, max_heat, max_stall_share)");
   toml = base + "max_limit_share = 1.5\n";
   EXPECT_EQ(ErrorOf(test::TinyMjcf(), toml),
             "robot.toml:" + std::to_string(LineOf(toml, "max_limit_share = 1.5")) +
                 ": [defaults.realism] 'max_limit_share' must be in [0, 1], got 1.5");
   EXPECT_NO_THROW(Robot::FromStrings(test::TinyMjcf(), base + "max_heat = 1.5\n"));  // no cap
+  toml = base + "max_stall_share = 1.2\n";
+  EXPECT_EQ(ErrorOf(test::TinyMjcf(), toml),
+            "robot.toml:" + std::to_string(LineOf(toml, "max_stall_share = 1.2")) +
+                ": [defaults.realism] 'max_stall_share' must be in [0, 1], got 1.2");
   toml = base + "max_heat = -0.2\n";
   EXPECT_EQ(ErrorOf(test::TinyMjcf(), toml),
             "robot.toml:" + std::to_string(LineOf(toml, "max_heat = -0.2")) +
