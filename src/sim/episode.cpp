@@ -243,11 +243,13 @@ Metrics Metrics::FromJson(const nlohmann::json& j) {
       m.servo_limit_share.push_back(FromFiniteOrNull(s, nan));
     }
   }
-  // And before the heat.
+  // And before the heat and the stall share.
   if (j.contains("servo_heat")) {
     for (const nlohmann::json& s : j.at("servo_heat"))
       m.servo_heat.push_back(FromFiniteOrNull(s, nan));
     m.max_servo_heat = optional_real("max_servo_heat");
+  }
+  if (j.contains("servo_stall_share")) {
     for (const nlohmann::json& s : j.at("servo_stall_share"))
       m.servo_stall_share.push_back(FromFiniteOrNull(s, nan));
   }

@@ -171,6 +171,13 @@ TEST(Episode, ServoHeatIsMotorTorqueSquaredNotDrive) {
     EXPECT_LT(fast.servo_stall_share[i], 0.5 * fast.servo_limit_share[i]) << i;
   }
   EXPECT_EQ(Metrics::FromJson(fast.ToJson()).ToJson(), fast.ToJson());
+  // Runs recorded before these metrics still read.
+  nlohmann::json older = fast.ToJson();
+  for (const char* key : {"servo_heat", "max_servo_heat", "servo_stall_share"}) older.erase(key);
+  const Metrics old = Metrics::FromJson(older);
+  EXPECT_TRUE(old.servo_heat.empty());
+  EXPECT_TRUE(old.servo_stall_share.empty());
+  EXPECT_EQ(old.torque_limit_share, fast.torque_limit_share);
 
   const Metrics still = episode.Run(hold, settings);
   EXPECT_GT(still.max_servo_heat, 0);
