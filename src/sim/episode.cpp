@@ -175,18 +175,14 @@ nlohmann::json Metrics::ToJson() const {
       {"unstable_reason", unstable_reason},
       {"steps", steps},
   };
-  nlohmann::json shares = nlohmann::json::array();
-  for (double s : foot_contact_share) shares.push_back(FiniteOrNull(s));
-  j["foot_contact_share"] = std::move(shares);
-  nlohmann::json servo = nlohmann::json::array();
-  for (double v : servo_limit_share) servo.push_back(FiniteOrNull(v));
-  j["servo_limit_share"] = std::move(servo);
-  nlohmann::json heat = nlohmann::json::array();
-  for (double v : servo_heat) heat.push_back(FiniteOrNull(v));
-  j["servo_heat"] = std::move(heat);
-  nlohmann::json stall = nlohmann::json::array();
-  for (double v : servo_stall_share) stall.push_back(FiniteOrNull(v));
-  j["servo_stall_share"] = std::move(stall);
+  for (const auto& [key, values] :
+       {std::pair{"foot_contact_share", &foot_contact_share},
+        std::pair{"servo_limit_share", &servo_limit_share}, std::pair{"servo_heat", &servo_heat},
+        std::pair{"servo_stall_share", &servo_stall_share}}) {
+    nlohmann::json list = nlohmann::json::array();
+    for (double v : *values) list.push_back(FiniteOrNull(v));
+    j[key] = std::move(list);
+  }
   return j;
 }
 
