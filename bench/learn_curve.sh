@@ -44,10 +44,12 @@ for s in seeds:
     at_end.append(float(rows[-1]["best_speed_mps"]))
     print(f"| {s} | {' | '.join(cells)} | {at_1800[-1]:.3f} m/s | {at_end[-1]:.3f} m/s "
           f"| {'yes' if best['fell'] else 'no'} | {100 * best['non_foot_contact']:.1f} % "
-          f"| {100 * best['torque_limit_share']:.1f} % | {best.get('max_servo_heat', float('nan')):.2f} "
+          f"| {100 * best['torque_limit_share']:.1f} % "
+          f"| {best.get('max_servo_heat', float('nan')):.2f} "
           f"| {float(rows[-1]['wall_s']):.1f} s |")
 med = lambda xs: statistics.median(xs)
 cells = ["—" if med(reach[v]) == float("inf") else f"{med(reach[v]):.1f} s" for v in speeds]
-print(f"| median | {' | '.join(cells)} | {med(at_1800):.3f} m/s | {med(at_end):.3f} m/s | | | | | |")
+print(f"| median | {' | '.join(cells)} | {med(at_1800):.3f} m/s | {med(at_end):.3f} m/s "
+      "| | | | | |")
 PY
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
