@@ -799,15 +799,15 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   out.servo_limit_share.assign(n, 0.0);
   out.servo_heat.assign(n, 0.0);
   out.servo_stall_share.assign(n, 0.0);
+  // With no step every count is 0, and so is every share.
+  const double steps = static_cast<double>(std::max<int64_t>(physics_steps, 1));
   for (size_t i = 0; i < n; ++i) {
     if (joints[i].torque <= 0) continue;
-    const double share =
-        physics_steps > 0 ? static_cast<double>(s.at_limit[i]) / physics_steps : 0.0;
+    const double share = static_cast<double>(s.at_limit[i]) / steps;
     out.servo_limit_share[i] = share;
-    out.servo_heat[i] = physics_steps > 0 ? s.heat[i] / static_cast<double>(physics_steps) : 0.0;
+    out.servo_heat[i] = s.heat[i] / steps;
     out.max_servo_heat = std::max(out.max_servo_heat, out.servo_heat[i]);
-    out.servo_stall_share[i] =
-        physics_steps > 0 ? static_cast<double>(s.stalled[i]) / physics_steps : 0.0;
+    out.servo_stall_share[i] = static_cast<double>(s.stalled[i]) / steps;
     out.torque_limit_share = std::max(out.torque_limit_share, share);
     share_sum += share;
     ++limited;
