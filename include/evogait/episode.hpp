@@ -50,7 +50,11 @@ struct Randomization {
   double mass_lo = 1.0, mass_hi = 1.0;          // multipliers of every body's mass
   double gain_lo = 1.0, gain_hi = 1.0;          // multipliers of every servo's kp
   double latency_lo = 0, latency_hi = 0;        // s of actuation delay (whole control steps)
+  // Multipliers of every servo's stall torque (its forcerange): the supply voltage, as a battery
+  // sags. The back-EMF (joint damping) stays, so the no-load speed falls with it.
+  double torque_lo = 1.0, torque_hi = 1.0;
   bool active() const;
+  bool SagsTorque() const { return torque_lo != 1 || torque_hi != 1; }
 };
 
 // Time integrals of the torso's position and velocity (after settling, relative to the start,

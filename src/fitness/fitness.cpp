@@ -187,7 +187,8 @@ class Robust final : public Fitness {
             {"friction", {r.friction_lo, r.friction_hi}},
             {"mass", {r.mass_lo, r.mass_hi}},
             {"gain", {r.gain_lo, r.gain_hi}},
-            {"latency", {r.latency_lo, r.latency_hi}}};
+            {"latency", {r.latency_lo, r.latency_hi}},
+            {"torque", {r.torque_lo, r.torque_hi}}};
   }
   double delta_max_;
 };
@@ -297,6 +298,12 @@ std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::js
     std::tie(rz.mass_lo, rz.mass_hi) = ReadRange(r, "mass", 0.9, 1.1, 0);
     std::tie(rz.gain_lo, rz.gain_hi) = ReadRange(r, "gain", 0.8, 1.2, 0);
     std::tie(rz.latency_lo, rz.latency_hi) = ReadRange(r, "latency", 0.0, 0.02, 0);
+    // Off by default (seed 002 randomizes none of it); [0.8, 1] is a battery's sag.
+    std::tie(rz.torque_lo, rz.torque_hi) = ReadRange(r, "torque", 1.0, 1.0, 0);
+    if (rz.torque_lo <= 0) {
+      r.Fail("torque", fmt::format("must be [lo, hi] with 0 < lo <= hi, got [{}, {}]", rz.torque_lo,
+                                   rz.torque_hi));
+    }
     out = std::make_unique<Robust>(static_cast<int>(m), delta_max, realism, rz);
   } else if (name == "tracking") {
     const double speed = r.Real("speed", 0.2);

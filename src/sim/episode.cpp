@@ -38,7 +38,9 @@
 //   contact or constraint buffer full); the episode stops there with the reason.
 // - Randomization: one multiplier each for friction (every geom's sliding friction), mass
 //   (every body's mass and inertia), servo gain (kp of every servo, gain and bias together), and
-//   one latency rounded to whole control steps, drawn in that order (always four draws).
+//   one latency rounded to whole control steps, drawn in that order (always four draws); then,
+//   only when its range is not [1, 1], one for every servo's stall torque (the supply voltage),
+//   against which that episode's full drive and stall are counted.
 
 #include "evogait/episode.hpp"
 
@@ -131,7 +133,7 @@ constexpr int kWatched[] = {mjWARN_BADQPOS, mjWARN_BADQVEL,     mjWARN_BADQACC,
 
 bool Randomization::active() const {
   return friction_lo != 1 || friction_hi != 1 || mass_lo != 1 || mass_hi != 1 || gain_lo != 1 ||
-         gain_hi != 1 || latency_lo != 0 || latency_hi != 0;
+         gain_hi != 1 || latency_lo != 0 || latency_hi != 0 || SagsTorque();
 }
 
 nlohmann::json Metrics::ToJson() const {
@@ -373,12 +375,13 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   // The model: the shared one, or the private copy with this episode's physics.
   const mjModel* m = s.base;
   int latency_steps = 0;
+  double torque_scale = 1;  // this episode's stall torque over the robot's
   if (randomization.active()) {
     const Randomization& r = randomization;
     if (!rng) throw std::invalid_argument("episode: randomized physics needs an Rng");
     if (!(r.friction_lo > 0 && r.friction_lo <= r.friction_hi && r.mass_lo > 0 &&
           r.mass_lo <= r.mass_hi && r.gain_lo > 0 && r.gain_lo <= r.gain_hi && r.latency_lo >= 0 &&
-          r.latency_lo <= r.latency_hi)) {
+          r.latency_lo <= r.latency_hi && r.torque_lo > 0 && r.torque_lo <= r.torque_hi)) {
       throw std::invalid_argument(
           "episode: randomization ranges need 0 < lo <= hi (latency 0 <= lo <= hi)");
     }
@@ -386,6 +389,8 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     const double mass = rng->Uniform(r.mass_lo, r.mass_hi);
     const double gain = rng->Uniform(r.gain_lo, r.gain_hi);
     const double latency = rng->Uniform(r.latency_lo, r.latency_hi);
+    // Drawn last and only when asked for, so that runs without it keep their random streams.
+    if (r.SagsTorque()) torque_scale = rng->Uniform(r.torque_lo, r.torque_hi);
     if (!s.randomized) {
       s.randomized.reset(mj_copyModel(nullptr, s.base));
       if (!s.randomized) throw std::runtime_error("Episode: MuJoCo could not copy the model");
@@ -401,6 +406,9 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     for (int a : s.servo_actuators) {
       rm->actuator_gainprm[a * mjNGAIN] = b->actuator_gainprm[a * mjNGAIN] * gain;
       rm->actuator_biasprm[a * mjNBIAS + 1] = b->actuator_biasprm[a * mjNBIAS + 1] * gain;
+      for (int k = 0; k < 2; ++k) {
+        rm->actuator_forcerange[2 * a + k] = b->actuator_forcerange[2 * a + k] * torque_scale;
+      }
     }
     m = rm;
     latency_steps = static_cast<int>(std::lround(latency / settings.control_dt));
@@ -748,11 +756,13 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
         const double af = std::abs(force);
         out.peak_torque = std::max(out.peak_torque, af);
         if (joints[i].torque > 0) {
-          if (af >= kAtLimit * joints[i].torque) ++s.at_limit[i];
+          // Full drive and stall against this episode's torque; heat against the rated one, so
+          // that it stays the motor's I²R whatever the supply.
+          if (af >= kAtLimit * torque_scale * joints[i].torque) ++s.at_limit[i];
           const int dof = joints[i].dof_adr;
           const double motor = (force - m->dof_damping[dof] * d->qvel[dof]) / joints[i].torque;
           s.heat[i] += motor * motor;
-          if (std::abs(motor) >= kAtLimit) ++s.stalled[i];
+          if (std::abs(motor) >= kAtLimit * torque_scale) ++s.stalled[i];
         }
       }
       if (check(t + (sub + 1) * ts)) {

@@ -36,6 +36,9 @@ TEST(FitnessTest, RobustIsTheWorstOfMClampedAtDeltaMax) {
   auto f = MakeFitness("robust", {{"episodes", 3}, {"delta_max", 4.0}});
   EXPECT_EQ(f->episodes(), 3);
   EXPECT_TRUE(f->randomization().active());
+  EXPECT_FALSE(f->randomization().SagsTorque());  // off unless asked for
+  EXPECT_EQ(f->settings()["torque"], nlohmann::json({1.0, 1.0}));
+  EXPECT_EQ(MakeFitness("robust", {{"torque", {0.8, 1.0}}})->randomization().torque_lo, 0.8);
   const std::vector<Metrics> runs = {Walk(6.0, 0.2), Walk(5.0, 0.0), Walk(3.0, 0.1)};
   EXPECT_DOUBLE_EQ(f->Score(runs), std::min({4.0 / 1.2, 4.0 / 1.0, 3.0 / 1.1}));
   EXPECT_EQ(ErrorOf([&] { f->Score(std::span<const Metrics>(runs.data(), 2)); }),
@@ -129,6 +132,10 @@ TEST(FitnessTest, BadNamesAndSettingsAreNamed) {
               MakeFitness("robust", {{"friction", {1.2, 0.8}}});
             }),
             "robust: setting 'friction' must be [lo, hi] with 0 <= lo <= hi, got [1.2,0.8]");
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"torque", {0.0, 1.0}}});
+            }),
+            "robust: setting 'torque' must be [lo, hi] with 0 < lo <= hi, got [0, 1]");
   EXPECT_EQ(ErrorOf([] {
               MakeFitness("speed", {{"delta_max", 3}});
             }),

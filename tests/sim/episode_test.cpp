@@ -360,6 +360,58 @@ TEST(Episode, RandomizationChangesResultsDeterministically) {
   EXPECT_THROW(episode.Run(trot, settings, r, nullptr), std::invalid_argument);
 }
 
+// A sagging supply (Randomization's torque) lowers every servo's stall torque: full drive and
+// stall count against the sagged torque, heat against the rated one, and a run without it
+// keeps its random stream.
+TEST(Episode, SaggedSupplyLowersTheStallTorque) {
+  EpisodeSettings settings;
+  settings.duration = 2;
+  settings.stop_on_fall = false;
+  Hold hold;
+  test::TinyOptions heavy;
+  heavy.torso_mass = 20;
+  const auto robot = Tiny(heavy);
+  Episode episode(robot);
+  Randomization half;
+  half.torque_lo = half.torque_hi = 0.5;
+  ASSERT_TRUE(half.active());
+  Rng rng(1);
+  const Metrics sagged = episode.Run(hold, settings, half, &rng);
+  EXPECT_LE(sagged.peak_torque, 0.5 * heavy.force + 1e-9);
+  for (size_t i = 0; i < sagged.servo_heat.size(); ++i) {
+    if (!robot->joints()[i].name.ends_with("_hip")) continue;
+    EXPECT_GT(sagged.servo_limit_share[i], 0.95) << i;
+    EXPECT_GT(sagged.servo_stall_share[i], 0.9) << i;
+    EXPECT_NEAR(sagged.servo_heat[i], 0.25, 0.01) << i;  // (0.5 stall / rated stall)²
+  }
+  // A run without the sag draws the four multipliers it always drew, and no fifth.
+  Randomization others;
+  others.friction_lo = 0.5, others.friction_hi = 1.5;
+  Randomization sag = others;
+  sag.torque_lo = 0.8;
+  Trot trot(*robot);
+  auto next_draw = [&](const Randomization& r) {
+    Rng rng(5);
+    episode.Run(trot, settings, r, &rng);
+    return rng.Uniform(0, 1);
+  };
+  auto after_draws = [](int k) {
+    Rng rng(5);
+    for (int i = 0; i < k; ++i) rng.Uniform(0, 1);
+    return rng.Uniform(0, 1);
+  };
+  EXPECT_EQ(next_draw(others), after_draws(4));
+  EXPECT_EQ(next_draw(sag), after_draws(5));
+  EXPECT_THROW(
+      [&] {
+        Randomization bad;
+        bad.torque_lo = 0;
+        Rng r(1);
+        episode.Run(hold, settings, bad, &r);
+      }(),
+      std::invalid_argument);
+}
+
 TEST(Episode, PerStepLoopDoesNotAllocate) {
   const auto robot = Tiny();
   Episode episode(robot);
