@@ -70,6 +70,27 @@ check replay 0 "$bin" replay 1 --db "$db"
 grep -q "matches" "$out" || { echo "FAIL replay does not say it matches"; fail=1; }
 check replay-rank 0 "$bin" replay 2 --db "$db" --rank 5 --json
 grep -q '"match": true' "$out" || { echo "FAIL replay --rank"; fail=1; }
+# What if: the same individual under other settings, no check. Robust with every range at 1
+# is the recorded episode; a supply sagged to 60 % walks it differently.
+neutral=(--fitness robust --set fitness.episodes=1 --set 'fitness.friction=[1,1]'
+  --set 'fitness.mass=[1,1]' --set 'fitness.gain=[1,1]' --set 'fitness.latency=[0,0]')
+check replay-what-if 0 "$bin" replay 1 --db "$db" "${neutral[@]}" --json
+python3 - "$out" <<'PY' || { echo "FAIL replay what-if at unit settings"; fail=1; }
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert "match" not in j and j["fitness_name"] == "robust", j.keys()
+assert j["fitness"] == j["recorded_fitness"], (j["fitness"], j["recorded_fitness"])
+PY
+check replay-sagged 0 "$bin" replay 1 --db "$db" "${neutral[@]}" --set 'fitness.torque=[0.6,0.6]' \
+  --json
+python3 - "$out" <<'PY' || { echo "FAIL replay what-if with a sagged supply"; fail=1; }
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["fitness"] != j["recorded_fitness"], j["fitness"]
+assert j["metrics"]["peak_torque"] <= 0.6 * 0.196 + 1e-9, j["metrics"]["peak_torque"]
+PY
+check replay-bad-set 2 "$bin" replay 1 --db "$db" --fitness robust --set 'fitness.torque=[0,1]'
+says replay-bad-set "robust: setting 'torque' must be [lo, hi] with 0 < lo <= hi, got [0, 1]"
 cp "$db" "$work/tampered.db"
 first=$(sqlite3 "$db" "SELECT min(id) FROM individuals WHERE run_id = 1")
 sqlite3 "$work/tampered.db" "UPDATE individuals SET fitness = fitness + 1 WHERE id = $first"
