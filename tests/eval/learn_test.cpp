@@ -165,8 +165,9 @@ TEST(LearnTest, CmaesEvaluatesTheStartGenomeFirst) {
 // robot.toml's [defaults.realism] sets the fitness's limits unless the run does.
 TEST(LearnTest, RobotRealismDefaultsYieldToTheRun) {
   LearnConfig config = Tiny(1);
-  EXPECT_EQ(ResolveLearn(config).task.fitness->settings()["max_limit_share"], 0.2);  // quadruped
-  EXPECT_EQ(ResolveLearn(config).task.fitness->settings()["min_clearance"], 0.01);   // default
+  EXPECT_EQ(ResolveLearn(config).task.fitness->settings()["max_limit_share"], 0.5);  // quadruped
+  EXPECT_EQ(ResolveLearn(config).task.fitness->settings()["max_stall_share"], 0.1);
+  EXPECT_EQ(ResolveLearn(config).task.fitness->settings()["min_clearance"], 0.01);  // default
   config.Set("fitness.max_limit_share=0.1");
   EXPECT_EQ(ResolveLearn(config).task.fitness->settings()["max_limit_share"], 0.1);
   LearnConfig darwin = Tiny(1);
