@@ -3,8 +3,9 @@
 # battery's does: each seed learns BUDGET evaluations (recorded in a scratch database), then its
 # best gait is replayed (`evogait replay --fitness robust` with every other range at 1 and
 # `fitness.torque` fixed) at each share of the rated stall torque. A gait that runs its servos at
-# their speed limit slows with the supply; one that follows its targets does not. The table gives
-# each replay's speed, whether it fell, and its hottest servo's heat (against the rated torque).
+# their speed limit slows with the supply; one that follows its targets slows less. The table gives
+# each replay's speed, whether it fell, and its hottest servo's heat (against the rated torque),
+# then the median and the worst share of its full-supply speed a gait keeps, and the falls.
 # usage: bench/supply_sag.sh EVOGAIT_BINARY [SEEDS="1 2 3 4 5"] [BUDGET=3000] [-- LEARN ARGS...]
 set -u
 bin="$1"
@@ -35,15 +36,19 @@ work, shares, seeds = sys.argv[1], sys.argv[2].split(), sys.argv[3:]
 print(f"| seed | {' | '.join(f'{float(f):.0%} supply' for f in shares)} |")
 print("|---" * (len(shares) + 1) + "|")
 kept = {f: [] for f in shares}
+falls = {f: 0 for f in shares}
 for s in seeds:
     cells, base = [], None
     for f in shares:
         m = json.load(open(f"{work}/s{s}-{f}.json"))["metrics"]
         base = m["mean_speed"] if base is None else base
         kept[f].append(m["mean_speed"] / base if base > 0 else 0)
+        falls[f] += bool(m["fell"])
         cells.append(f"{m['mean_speed']:.3f} m/s{', fell' if m['fell'] else ''}, "
                      f"heat {m['max_servo_heat']:.2f}")
     print(f"| {s} | {' | '.join(cells)} |")
 print(f"| median share of the speed kept | "
       f"{' | '.join(f'{statistics.median(kept[f]):.3f}' for f in shares)} |")
+print(f"| worst share kept, falls | "
+      f"{' | '.join(f'{min(kept[f]):.3f}, {falls[f]}' for f in shares)} |")
 PY
