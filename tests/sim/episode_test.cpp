@@ -134,17 +134,27 @@ TEST(Episode, DeterministicAndReusable) {
 // heats as if stalled the whole time, one at full drive through fast swings far less than its
 // share of time at the limit (and is at its stall torque far less often), one holding a light
 // robot up hardly at all.
-TEST(Episode, ServoHeatIsMotorTorqueSquaredNotDrive) {
+// Two seconds that go on after a fall, for servo statistics.
+EpisodeSettings TwoSecondsThrough() {
   EpisodeSettings settings;
   settings.duration = 2;
   settings.stop_on_fall = false;
-  Hold hold;
+  return settings;
+}
 
-  // A torso too heavy for the servos: the robot sinks onto its legs, the hips pushing at full
-  // drive and going nowhere.
+// A torso too heavy for the servos: the robot sinks onto its legs, the hips pushing at full
+// drive and going nowhere.
+std::shared_ptr<const Robot> TooHeavyToStand() {
   test::TinyOptions heavy;
   heavy.torso_mass = 20;
-  const auto sunk_robot = Tiny(heavy);
+  return Tiny(heavy);
+}
+
+TEST(Episode, ServoHeatIsMotorTorqueSquaredNotDrive) {
+  const EpisodeSettings settings = TwoSecondsThrough();
+  Hold hold;
+
+  const auto sunk_robot = TooHeavyToStand();
   Episode sunk_episode(sunk_robot);
   const Metrics sunk = sunk_episode.Run(hold, settings);
   ASSERT_EQ(sunk.servo_heat.size(), sunk_robot->joints().size());
@@ -364,20 +374,16 @@ TEST(Episode, RandomizationChangesResultsDeterministically) {
 // stall count against the sagged torque, heat against the rated one, and a run without it
 // keeps its random stream.
 TEST(Episode, SaggedSupplyLowersTheStallTorque) {
-  EpisodeSettings settings;
-  settings.duration = 2;
-  settings.stop_on_fall = false;
+  const EpisodeSettings settings = TwoSecondsThrough();
   Hold hold;
-  test::TinyOptions heavy;
-  heavy.torso_mass = 20;
-  const auto robot = Tiny(heavy);
+  const auto robot = TooHeavyToStand();
   Episode episode(robot);
   Randomization half;
   half.torque_lo = half.torque_hi = 0.5;
   ASSERT_TRUE(half.active());
   Rng rng(1);
   const Metrics sagged = episode.Run(hold, settings, half, &rng);
-  EXPECT_LE(sagged.peak_torque, 0.5 * heavy.force + 1e-9);
+  EXPECT_LE(sagged.peak_torque, 0.5 * test::TinyOptions{}.force + 1e-9);
   for (size_t i = 0; i < sagged.servo_heat.size(); ++i) {
     if (!robot->joints()[i].name.ends_with("_hip")) continue;
     EXPECT_GT(sagged.servo_limit_share[i], 0.95) << i;
