@@ -130,10 +130,6 @@ TEST(Episode, DeterministicAndReusable) {
   EXPECT_GT(first.torque_limit_share, 0);  // the trot's fast swings reach the limit
 }
 
-// Heat and stall count what the motor delivers, not how hard it is driven: a stalled servo
-// heats as if stalled the whole time, one at full drive through fast swings far less than its
-// share of time at the limit (and is at its stall torque far less often), one holding a light
-// robot up hardly at all.
 // Two seconds that go on after a fall, for servo statistics.
 EpisodeSettings TwoSecondsThrough() {
   EpisodeSettings settings;
@@ -150,6 +146,10 @@ std::shared_ptr<const Robot> TooHeavyToStand() {
   return Tiny(heavy);
 }
 
+// Heat and stall count what the motor delivers, not how hard it is driven: a stalled servo
+// heats as if stalled the whole time, one at full drive through fast swings far less than its
+// share of time at the limit (and is at its stall torque far less often), one holding a light
+// robot up hardly at all.
 TEST(Episode, ServoHeatIsMotorTorqueSquaredNotDrive) {
   const EpisodeSettings settings = TwoSecondsThrough();
   Hold hold;
