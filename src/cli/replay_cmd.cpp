@@ -59,11 +59,9 @@ void AddReplay(CLI::App& app, int& status) {
         RobotFromTexts(run.robot, run.model_text, run.toml_text);
     const bool what_if = cmd->count("--fitness") > 0 || !o->sets.empty();
     if (cmd->count("--fitness") > 0) {
-      // The run's fitness settings belong to its fitness: another one starts from its own
-      // defaults (and the robot's [defaults.realism]).
-      const std::string own =
-          config.fitness.empty() ? ResolveLearn(config, robot).fitness : config.fitness;
-      if (o->fitness != own) config.fitness_settings = nlohmann::json::object();
+      // The run's fitness settings belong to its fitness (run.fitness, as resolved): another
+      // one starts from its own defaults (and the robot's [defaults.realism]).
+      if (o->fitness != run.fitness) config.fitness_settings = nlohmann::json::object();
       config.fitness = o->fitness;
     }
     for (const std::string& s : o->sets) config.Set(s);

@@ -551,6 +551,9 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   sensors.accel = s.accel;
   sensors.gyro = s.gyro;
   sensors.foot_contact = s.contact;
+  // A servo's full drive and stall count against this episode's torque, its heat against the
+  // rated one, so that heat stays the motor's I²R whatever the supply.
+  const double at_limit = kAtLimit * torque_scale;
 
   for (int64_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * cdt;
@@ -756,13 +759,11 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
         const double af = std::abs(force);
         out.peak_torque = std::max(out.peak_torque, af);
         if (joints[i].torque > 0) {
-          // Full drive and stall against this episode's torque; heat against the rated one, so
-          // that it stays the motor's I²R whatever the supply.
-          if (af >= kAtLimit * torque_scale * joints[i].torque) ++s.at_limit[i];
+          if (af >= at_limit * joints[i].torque) ++s.at_limit[i];
           const int dof = joints[i].dof_adr;
           const double motor = (force - m->dof_damping[dof] * d->qvel[dof]) / joints[i].torque;
           s.heat[i] += motor * motor;
-          if (std::abs(motor) >= kAtLimit * torque_scale) ++s.stalled[i];
+          if (std::abs(motor) >= at_limit) ++s.stalled[i];
         }
       }
       if (check(t + (sub + 1) * ts)) {
