@@ -4,15 +4,21 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "evogait/eval/stand.hpp"
 #include "evogait/sim/robot.hpp"
+#include "evogait/sim/robot_folder.hpp"
 
 namespace evogait::cli {
 
@@ -106,6 +112,76 @@ nlohmann::json CheckJson(const Robot& r) {
           {"warnings", Warnings(r)}};
 }
 
+// A part of the check that two loads of one robot must agree on: all but where it came from.
+nlohmann::json Comparable(const Robot& r) {
+  nlohmann::json j = CheckJson(r);
+  j.erase("source");
+  j.erase("standing_source");
+  j.erase("warnings");
+  return j;
+}
+
+// Writes the folder of `model` to `dir` as a whole or not at all: into a temporary folder beside
+// it, checked to load as the bare model does, then renamed.
+void InitFolder(const std::filesystem::path& model, const std::filesystem::path& dir, uint64_t seed,
+                int workers, bool stand) {
+  namespace fs = std::filesystem;
+  if (fs::exists(dir) && !(fs::is_directory(dir) && fs::is_empty(dir))) {
+    throw std::invalid_argument(dir.string() + ": already exists; robot init writes a new folder");
+  }
+  std::vector<std::string> inferred;
+  std::shared_ptr<const Robot> robot = Robot::FromModel(model, &inferred);
+  std::vector<double> pose;
+  std::string source;
+  if (robot->standing_source() == "qpos0" && stand) {
+    StandSettings settings;
+    settings.workers = workers;
+    const StandResult found = FindStandingPose(robot, settings, seed);
+    if (found.time_up < settings.hold_s) {
+      throw std::invalid_argument(fmt::format(
+          "{}: no standing pose: the best of {} poses stayed up {:.2f} s of {} s (give the model "
+          "a keyframe 'home', or run robot init with --no-stand and edit [standing])",
+          model.string(), found.evaluations, found.time_up, settings.hold_s));
+    }
+    pose = found.pose;
+    source = fmt::format("found by `evogait stand --seed {}` ({} evaluations; {} for {} s)", seed,
+                         found.evaluations, found.stands ? "stands" : "stays up", settings.hold_s);
+    robot = robot->WithStandingPose(pose, "found by stand");
+    std::cerr << "robot init: standing pose " << source << "\n";
+  }
+  const RobotFolder folder = RobotFolderOf(model, pose, source);
+
+  const fs::path tmp = dir.string() + ".evogait-tmp";
+  fs::remove_all(tmp);
+  try {
+    fs::create_directories(tmp);
+    std::ofstream(tmp / "model.xml", std::ios::binary) << folder.model_xml;
+    std::ofstream(tmp / "robot.toml", std::ios::binary) << folder.robot_toml;
+    for (const auto& [from, to] : folder.files) {
+      fs::create_directories((tmp / to).parent_path());
+      fs::copy_file(from, tmp / to, fs::copy_options::overwrite_existing);
+    }
+    const std::shared_ptr<const Robot> written = Robot::Load((tmp / "robot.toml").string());
+    if (Comparable(*written) != Comparable(*robot)) {
+      throw std::runtime_error(fmt::format(
+          "robot init: the folder written for {} does not load as the model does (please "
+          "report): {} vs {}",
+          model.string(), Comparable(*written).dump(), Comparable(*robot).dump()));
+    }
+    if (fs::exists(dir)) fs::remove(dir);  // empty, checked above
+    fs::create_directories(fs::absolute(dir).parent_path());
+    fs::rename(tmp, dir);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  for (const std::string& n : folder.notes) std::cerr << "robot init: " << n << "\n";
+  std::cerr << fmt::format(
+      "robot init: wrote {} (model.xml, robot.toml{}); `evogait learn --robot {}`\n", dir.string(),
+      folder.files.empty() ? "" : fmt::format(" and {} files", folder.files.size()), dir.string());
+}
+
 }  // namespace
 
 void PrintRobotCheck(const Robot& r, std::ostream& out) {
@@ -151,6 +227,10 @@ void AddRobot(CLI::App& app, int& status) {
   struct Options {
     RobotChoice robot;
     bool json = false;
+    std::string init_model, init_out;
+    uint64_t seed = 1;
+    int workers = 0;
+    bool no_stand = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* robot = app.add_subcommand("robot", "Look at a robot as evogait reads it");
@@ -170,6 +250,32 @@ void AddRobot(CLI::App& app, int& status) {
     } else {
       PrintRobotCheck(*loaded, std::cout);
     }
+    status = 0;
+  });
+
+  CLI::App* init = robot->add_subcommand(
+      "init",
+      "Write a robot folder for a bare model (MJCF or URDF): DIR/model.xml (the model, with names "
+      "given to unnamed feet; a URDF's MJCF with its meshes in DIR/meshes) and DIR/robot.toml "
+      "holding every value evogait infers, each with where it came from (torso, IMU, feet, legs, "
+      "mirror pairs, standing pose and height, falls, torque motors' gains). Without a keyframe "
+      "it searches a standing pose first as learn does (evogait stand). `evogait learn --robot "
+      "DIR` then runs as `evogait learn --model FILE` (same seed, same run).");
+  init->add_option("--model", o->init_model, "The model file (.xml or .urdf)")->required();
+  init->add_option("-o,--out", o->init_out, "The folder to write (new, or empty)")->required();
+  init->add_option("--seed", o->seed, "Seed of the standing-pose search (learn's --seed)")
+      ->capture_default_str();
+  init->add_option("--workers", o->workers,
+                   "Worker threads of the standing-pose search; the pose does not depend on it")
+      ->capture_default_str();
+  init->add_flag(
+      "--no-stand", o->no_stand,
+      "Do not search a standing pose: write the model's (qpos0) as learn --no-stand uses");
+  init->callback([o, &status] {
+    const int workers =
+        o->workers > 0 ? o->workers
+                       : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
+    InitFolder(o->init_model, o->init_out, o->seed, workers, !o->no_stand);
     status = 0;
   });
 }

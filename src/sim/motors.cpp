@@ -11,8 +11,6 @@
 
 namespace evogait::sim {
 
-namespace {
-
 bool IsTorqueMotor(const mjModel* m, int a) {
   if (m->actuator_trntype[a] != mjTRN_JOINT) return false;
   const int j = m->actuator_trnid[2 * a];
@@ -21,9 +19,10 @@ bool IsTorqueMotor(const mjModel* m, int a) {
          m->actuator_biastype[a] == mjBIAS_NONE && m->actuator_gainprm[a * mjNGAIN] != 0;
 }
 
-}  // namespace
-
-void ServosFromMotors(mjModel* m, const std::string& where, std::vector<std::string>* said) {
+std::vector<MotorServo> ServosFromMotors(mjModel* m, const std::string& where,
+                                         std::vector<std::string>* said,
+                                         const std::map<std::string, MotorGains>& given) {
+  std::vector<MotorServo> out;
   mjData* d = nullptr;
   for (int a = 0; a < m->nu; ++a) {
     if (!IsTorqueMotor(m, a)) continue;
@@ -58,8 +57,19 @@ void ServosFromMotors(mjModel* m, const std::string& where, std::vector<std::str
                                           : (hinge ? 2 * std::numbers::pi : 1.0);
     const double error = std::clamp(0.1 * span, 0.05, 0.35);
     const double h = m->opt.timestep;
-    const double kp = std::min(limit / error, inertia * (0.5 / h) * (0.5 / h));
-    const double kd = 2 * std::sqrt(kp * inertia);
+    MotorServo servo;
+    servo.actuator = name;
+    servo.joint = ObjectName(m, mjOBJ_JOINT, j);
+    servo.limit = limit;
+    servo.error = error;
+    servo.inertia = inertia;
+    const auto it = given.find(servo.joint);
+    servo.kp_given = it != given.end() && it->second.kp > 0;
+    servo.kd_given = it != given.end() && it->second.kd > 0;
+    const double kp =
+        servo.kp_given ? it->second.kp : std::min(limit / error, inertia * (0.5 / h) * (0.5 / h));
+    const double kd = servo.kd_given ? it->second.kd : 2 * std::sqrt(kp * inertia);
+    servo.gains = {kp, kd};
 
     m->actuator_gear[6 * a] = 1;
     m->actuator_gainprm[a * mjNGAIN] = kp;
@@ -77,11 +87,14 @@ void ServosFromMotors(mjModel* m, const std::string& where, std::vector<std::str
     if (said) {
       said->push_back(fmt::format(
           "actuator '{}': a torque motor ({:.4g} N·m) driven as a position servo: kp {:.4g} "
-          "N·m/rad, kd {:.4g} N·m·s/rad (inertia {:.3g} kg·m² below the joint)",
-          name, limit, kp, kd, inertia));
+          "N·m/rad{}, kd {:.4g} N·m·s/rad{} (inertia {:.3g} kg·m² below the joint)",
+          name, limit, kp, servo.kp_given ? " (given)" : "", kd, servo.kd_given ? " (given)" : "",
+          inertia));
     }
+    out.push_back(std::move(servo));
   }
   if (d) mj_deleteData(d);
+  return out;
 }
 
 }  // namespace evogait::sim

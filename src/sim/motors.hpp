@@ -4,6 +4,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,28 @@ namespace evogait::sim {
 //   spring's period stays above 4 pi physics steps h (I: the joint's diagonal of the mass
 //   matrix at qpos0, armature included: the inertia it moves with every other joint held);
 // - kd = 2 sqrt(kp I), critical damping of that inertia.
-// One line per motor goes to `said`. Throws std::invalid_argument, prefixed with `where`, for a
-// motor with neither a ctrlrange nor a forcerange (no torque limit to size the loop by).
-void ServosFromMotors(mjModel* m, const std::string& where, std::vector<std::string>* said);
+// `given` (a robot folder's [servo.joints.NAME] kp, kd, by joint name) replaces either gain of a
+// joint; a gain of 0 or less there means "inferred". One line per motor goes to `said`, and
+// what each got is returned in actuator order. Throws std::invalid_argument, prefixed with
+// `where`, for a motor with neither a ctrlrange nor a forcerange (no torque limit to size the
+// loop by).
+struct MotorGains {
+  double kp = 0;  // N·m/rad (N/m for a slide)
+  double kd = 0;  // N·m·s/rad, added to the joint's damping
+};
+struct MotorServo {
+  std::string actuator, joint;
+  double limit = 0;    // N·m, the torque limit
+  double error = 0;    // rad, the error at which the servo gives its full torque
+  double inertia = 0;  // kg·m², the joint's diagonal of the mass matrix at qpos0
+  MotorGains gains;
+  bool kp_given = false, kd_given = false;
+};
+std::vector<MotorServo> ServosFromMotors(mjModel* m, const std::string& where,
+                                         std::vector<std::string>* said,
+                                         const std::map<std::string, MotorGains>& given = {});
+
+// Whether actuator a is a torque motor ServosFromMotors converts.
+bool IsTorqueMotor(const mjModel* m, int a);
 
 }  // namespace evogait::sim

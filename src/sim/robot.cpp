@@ -120,6 +120,21 @@ std::string ObjectName(const mjModel* m, int type, int id) {
   return unnamed;
 }
 
+ModelPtr LoadModelFile(const std::filesystem::path& path, std::string* text,
+                       std::vector<std::string>* notes) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw std::invalid_argument(path.string() + ": no such model file");
+  }
+  if (Lower(path.extension().string()) == ".urdf") {
+    *text = UrdfToMjcf(path, notes);
+    // Meshes of the URDF resolve against its folder: load the converted text from a file there
+    // would write into the user's folder, so load through the VFS (mesh-free URDFs) instead.
+    return LoadFromText(*text, path.stem().string() + ".xml", path.string());
+  }
+  *text = ReadFile(path, "the model");
+  return LoadFromFile(path);
+}
+
 FallLimits DefaultFall(double standing_height) {
   constexpr double kDeg = std::numbers::pi / 180.0;
   FallLimits fall;
@@ -167,26 +182,11 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// Loads a model file: MJCF as it is, URDF converted. `text` receives the MJCF text used.
-sim::ModelPtr LoadModelFile(const std::filesystem::path& path, std::string* text,
-                            std::vector<std::string>* notes) {
-  if (!std::filesystem::is_regular_file(path)) {
-    throw std::invalid_argument(path.string() + ": no such model file");
-  }
-  if (sim::Lower(path.extension().string()) == ".urdf") {
-    *text = sim::UrdfToMjcf(path, notes);
-    // Meshes of the URDF resolve against its folder: load the converted text from a file there
-    // would write into the user's folder, so load through the VFS (mesh-free URDFs) instead.
-    return sim::LoadFromText(*text, path.stem().string() + ".xml", path.string());
-  }
-  *text = sim::ReadFile(path, "the model");
-  return sim::LoadFromFile(path);
-}
-
 std::shared_ptr<const Robot> LoadToml(const std::filesystem::path& toml_path) {
   std::string toml_text = sim::ReadFile(toml_path, "the robot description");
   std::string model_text;
-  sim::ModelPtr m = LoadModelFile(sim::ModelFileOf(toml_text, toml_path), &model_text, nullptr);
+  sim::ModelPtr m =
+      sim::LoadModelFile(sim::ModelFileOf(toml_text, toml_path), &model_text, nullptr);
   sim::RobotParts parts = sim::ReadRobotToml(toml_text, toml_path.string(), m.get());
   return RobotLoader::Make(std::move(m), std::move(parts), toml_path.string(),
                            std::move(model_text), std::move(toml_text));
@@ -223,7 +223,7 @@ std::shared_ptr<const Robot> Robot::Load(const std::string& name_or_path) {
 std::shared_ptr<const Robot> Robot::FromModel(const std::filesystem::path& model,
                                               std::vector<std::string>* inferred) {
   std::string text;
-  sim::ModelPtr m = LoadModelFile(model, &text, inferred);
+  sim::ModelPtr m = sim::LoadModelFile(model, &text, inferred);
   sim::ServosFromMotors(m.get(), model.string(), inferred);
   sim::RobotParts parts = sim::InferRobot(m.get(), model.stem().string(), model.string(), inferred);
   return RobotLoader::Make(std::move(m), std::move(parts), model.string(), std::move(text));

@@ -6,6 +6,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,10 @@ std::vector<ActuatedJoint> CollectJoints(const mjModel* m, const std::string& wh
 int JointIndex(const std::vector<ActuatedJoint>& joints, const std::string& name);
 // An object's MuJoCo name, or "#ID" when it has none.
 std::string ObjectName(const mjModel* m, int type, int id);
+// Loads a model file: MJCF as it is, URDF converted (urdf.hpp). `text` receives the MJCF text
+// used; `notes` what the conversion added.
+ModelPtr LoadModelFile(const std::filesystem::path& path, std::string* text,
+                       std::vector<std::string>* notes);
 // The fall limits unless robot.toml says otherwise: the torso origin under 40 % of the
 // standing height, or tilted beyond 60°, for 0.2 s.
 FallLimits DefaultFall(double standing_height);

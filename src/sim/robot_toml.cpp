@@ -15,6 +15,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "motors.hpp"
 #include "text.hpp"
 #include "toml_reader.hpp"
 
@@ -43,6 +44,7 @@ class RobotReader : public TomlReader {
     parts_.name = String(root, "", "name", true);
     String(root, "", "description", false);
 
+    ConvertMotors(root);
     parts_.joints = CollectJoints(m_, file(), /*refuse_others=*/false);
 
     ReadTorso(root);
@@ -143,29 +145,41 @@ class RobotReader : public TomlReader {
     }
   }
 
-  // [standing]: the torso height and the pose.
+  // [standing]: the torso height and the pose, in degrees (pose_deg) or radians (pose_rad: what
+  // `robot init` writes, so that the angles are the model's to the last bit).
   void ReadStanding(const toml::table& root) {
     const toml::table& standing = Table(root, "standing", true);
-    CheckKeys(standing, "standing", {"torso_height_m", "pose_deg"});
+    CheckKeys(standing, "standing", {"torso_height_m", "pose_deg", "pose_rad"});
     if (!standing.get("torso_height_m")) Fail("[standing] missing required key 'torso_height_m'");
     parts_.standing_height = Number(standing, "standing", "torso_height_m", 0);
     if (!(parts_.standing_height > 0)) {
       Fail("[standing] 'torso_height_m' must be > 0, got " + Fmt(parts_.standing_height),
            standing.get("torso_height_m"));
     }
-    if (const toml::node* pose = standing.get("pose_deg")) {
+    std::vector<bool> set(parts_.joints.size(), false);
+    for (const char* key : {"pose_deg", "pose_rad"}) {
+      const toml::node* pose = standing.get(key);
+      if (!pose) continue;
+      const std::string table = std::string("[standing.") + key + "]";
+      const bool degrees = std::string(key) == "pose_deg";
       const toml::table* t = pose->as_table();
-      if (!t) Fail("[standing] 'pose_deg' must be a table of joint = degrees", pose);
-      for (auto&& [key, value] : *t) {
-        const std::string jn(key.str());
-        const int i = Actuated("[standing.pose_deg] joint", jn, &value);
+      if (!t) {
+        Fail(std::string("[standing] '") + key +
+                 "' must be a table of joint = " + (degrees ? "degrees" : "radians"),
+             pose);
+      }
+      for (auto&& [k, value] : *t) {
+        const std::string jn(k.str());
+        const int i = Actuated(table + " joint", jn, &value);
+        if (set[i]) Fail(table + " '" + jn + "' is in both pose_deg and pose_rad", &value);
+        set[i] = true;
         const auto v = value.value<double>();
-        if (!v) Fail("[standing.pose_deg] '" + jn + "' must be a number", &value);
+        if (!v) Fail(table + " '" + jn + "' must be a number", &value);
         ActuatedJoint& aj = parts_.joints[i];
-        const double unit = m_->jnt_type[aj.joint_id] == mjJNT_HINGE ? kDeg : 1.0;
+        const double unit = degrees && m_->jnt_type[aj.joint_id] == mjJNT_HINGE ? kDeg : 1.0;
         aj.standing = *v * unit;
         if (aj.standing < aj.lo - 1e-9 || aj.standing > aj.hi + 1e-9) {
-          Fail("[standing.pose_deg] " + jn + " = " + Fmt(*v) + " is outside the joint's range [" +
+          Fail(table + " " + jn + " = " + Fmt(*v) + " is outside the joint's range [" +
                    Fmt(aj.lo / unit) + ", " + Fmt(aj.hi / unit) + "]",
                &value);
         }
@@ -201,6 +215,53 @@ class RobotReader : public TomlReader {
     }
   }
 
+  // [servo] from_motors = true: the model's torque motors driven as position servos, as in a
+  // bare model (motors.hpp), with [servo.joints.NAME] kp and kd where given. Runs before the
+  // servos are collected, so that the converted motors are among them.
+  void ConvertMotors(const toml::table& root) {
+    const toml::table* t = root["servo"].as_table();
+    if (!t) return;
+    const toml::node* from = t->get("from_motors");
+    if (from && !from->is_boolean()) Fail("[servo] 'from_motors' must be true or false", from);
+    const bool convert = from && *from->value<bool>();
+    std::map<std::string, MotorGains> given;
+    std::map<std::string, const toml::node*> given_at;
+    if (const toml::table* jt = (*t)["joints"].as_table()) {
+      for (auto&& [key, value] : *jt) {
+        const toml::table* vt = value.as_table();
+        if (!vt) continue;  // ReadServo names it
+        const std::string name(key.str());
+        const std::string where = "servo.joints." + name;
+        MotorGains g;
+        for (const char* k : {"kp", "kd"}) {
+          const toml::node* n = vt->get(k);
+          if (!n) continue;
+          if (!convert) {
+            Fail("[" + where + "] '" + k +
+                     "' is for torque motors: it needs [servo] from_motors "
+                     "= true (a <position> servo's kp is the MJCF's)",
+                 n);
+          }
+          const double v = Number(*vt, where, k, 0);
+          if (!(v > 0)) Fail("[" + where + "] '" + k + "' must be > 0, got " + Fmt(v), n);
+          (std::string(k) == "kp" ? g.kp : g.kd) = v;
+          given_at[name] = n;
+        }
+        if (g.kp > 0 || g.kd > 0) given[name] = g;
+      }
+    }
+    if (!convert) return;
+    const std::vector<MotorServo> servos = ServosFromMotors(m_, file(), nullptr, given);
+    for (const auto& [name, at] : given_at) {
+      const bool motor = std::any_of(servos.begin(), servos.end(),
+                                     [&](const MotorServo& s) { return s.joint == name; });
+      if (!motor) {
+        Fail("[servo.joints." + name + "] joint '" + name + "' is not driven by a torque motor",
+             at);
+      }
+    }
+  }
+
   // [servo]: stall torque and no-load speed, for all servos or per joint.
   void ReadServo(const toml::table& root) {
     double torque = 0, speed = 0;
@@ -209,7 +270,7 @@ class RobotReader : public TomlReader {
     if (const toml::node* sn = root.get("servo")) {
       const toml::table* t = sn->as_table();
       if (!t) Fail("'servo' must be a table", sn);
-      CheckKeys(*t, "servo", {"torque_nm", "speed_dps", "joints"});
+      CheckKeys(*t, "servo", {"torque_nm", "speed_dps", "joints", "from_motors"});
       torque = Number(*t, "servo", "torque_nm", 0);
       speed = Number(*t, "servo", "speed_dps", 0) * kDeg;
       if (torque < 0) Fail("[servo] 'torque_nm' must be > 0", t->get("torque_nm"));
@@ -223,7 +284,7 @@ class RobotReader : public TomlReader {
           const toml::table* vt = value.as_table();
           if (!vt) Fail("[servo.joints] '" + name + "' must be a table", &value);
           const std::string where = "servo.joints." + name;
-          CheckKeys(*vt, where, {"torque_nm", "speed_dps"});
+          CheckKeys(*vt, where, {"torque_nm", "speed_dps", "kp", "kd"});
           per_joint[i] = {Number(*vt, where, "torque_nm", -1),
                           vt->get("speed_dps") ? Number(*vt, where, "speed_dps", 0) * kDeg : -1};
           if (vt->get("torque_nm")) torque_key[i] = "[" + where + "] torque_nm";
@@ -395,6 +456,14 @@ class RobotReader : public TomlReader {
     if (id < 0) Fail(what + " '" + name + "' is not in the model", at);
     for (size_t i = 0; i < parts_.joints.size(); ++i) {
       if (parts_.joints[i].joint_id == id) return static_cast<int>(i);
+    }
+    for (int a = 0; a < m_->nu; ++a) {
+      if (m_->actuator_trnid[2 * a] == id && IsTorqueMotor(m_, a)) {
+        Fail(what + " '" + name + "' has no position actuator (its actuator '" +
+                 ObjectName(m_, mjOBJ_ACTUATOR, a) +
+                 "' is a torque motor: [servo] from_motors = true drives it as one)",
+             at);
+      }
     }
     Fail(what + " '" + name + "' has no position actuator", at);
   }

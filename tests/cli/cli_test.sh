@@ -103,6 +103,7 @@ check learn-mujoco-humanoid 0 "$bin" learn --model "$samples/humanoid/humanoid.x
   --workers 1 --set episode.duration=1 --no-db --out "$out/humanoid" --json
 grep -q '"unstable": 0,' /tmp/evogait_cli_out.$$ ||
   { echo "FAIL learn-mujoco-humanoid: an evaluation was unstable"; fail=1; }
+cp /tmp/evogait_cli_out.$$ "$out/humanoid.json"
 for text in "robot 'humanoid' from $samples/humanoid/humanoid.xml" "standing  found by stand" \
   "standing pose: found by stand (" "joints    21 servos"; do
   grep -qF -- "$text" /tmp/evogait_cli_err.$$ || { echo "FAIL learn-mujoco-humanoid: stderr lacks '$text'"; fail=1; }
@@ -112,6 +113,23 @@ check learn-mujoco-arm 2 "$bin" learn --model "$samples/tendon_arm/arm26.xml" --
 grep -qF "arm26.xml: actuator 'SF' drives tendon 'SF', not a joint; evogait drives joints with <position> servos only" \
   /tmp/evogait_cli_err.$$ || { echo "FAIL learn-mujoco-arm message"; cat /tmp/evogait_cli_err.$$; fail=1; }
 [ -e "$out/arm" ] && { echo "FAIL learn-mujoco-arm wrote $out/arm"; fail=1; }
+# robot init: the humanoid as a folder (its standing pose searched as learn searched it) learns
+# as the bare model did; bad input leaves nothing behind.
+check robot-init-humanoid 0 "$bin" robot init --model "$samples/humanoid/humanoid.xml" -o "$out/hfolder"
+grep -qF "from_motors = true" "$out/hfolder/robot.toml" || { echo "FAIL robot-init: no [servo] from_motors"; fail=1; }
+grep -qF "# The standing pose: found by \`evogait stand --seed 1\`" "$out/hfolder/robot.toml" ||
+  { echo "FAIL robot-init: the pose's source is not said"; fail=1; }
+check robot-init-learn 0 "$bin" learn --robot "$out/hfolder" --budget 60 --workers 1 \
+  --set episode.duration=1 --no-db --out "$out/hfolder-out" --json
+field() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
+[ "$(field "$out/humanoid.json" best_fitness)" = "$(field /tmp/evogait_cli_out.$$ best_fitness)" ] ||
+  { echo "FAIL robot-init-learn: the folder learns otherwise than the model"; fail=1; }
+check robot-init-exists 2 "$bin" robot init --model "$samples/humanoid/humanoid.xml" -o "$out/hfolder"
+grep -qF "$out/hfolder: already exists; robot init writes a new folder" /tmp/evogait_cli_err.$$ ||
+  { echo "FAIL robot-init-exists message"; fail=1; }
+check robot-init-arm 2 "$bin" robot init --model "$samples/tendon_arm/arm26.xml" -o "$out/armfolder"
+[ -e "$out/armfolder" ] || [ -e "$out/armfolder.evogait-tmp" ] &&
+  { echo "FAIL robot-init-arm wrote a folder"; fail=1; }
 # The standing-pose search alone: robot.toml's [standing] table, deterministic; bad input named.
 quad="$(cd "$(dirname "$0")/../robots/models" && pwd)/menagerie_style_quadruped.xml"
 check stand-quad 0 "$bin" stand --model "$quad" --budget 30 --seed 2 -o "$out/pose.toml"

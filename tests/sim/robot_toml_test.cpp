@@ -2,6 +2,7 @@
 // the key and the value.
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <string>
 
@@ -162,6 +163,68 @@ TEST(RobotToml, StandingPoseOutsideRangeIsRefused) {
   EXPECT_EQ(test::RobotError(test::TinyMjcf(), toml),
             "robot.toml:" + std::to_string(test::LineOf(toml, "fl_knee = -100")) +
                 ": [standing.pose_deg] fl_knee = -100 is outside the joint's range [-90, 90]");
+}
+
+// [standing.pose_rad] holds radians (what `robot init` writes), beside or instead of pose_deg,
+// never both for one joint.
+TEST(RobotToml, StandingPoseInRadians) {
+  std::string toml = test::Replace(test::kTinyToml, "fl_knee = -40.0\n", "");
+  toml = test::Replace(toml, "[fall]", "[standing.pose_rad]\nfl_knee = -0.7\n\n[fall]");
+  const auto robot = Robot::FromStrings(test::TinyMjcf(), toml);
+  EXPECT_EQ(robot->joints()[robot->JointIndex("fl_knee")].standing, -0.7);
+  EXPECT_DOUBLE_EQ(robot->joints()[robot->JointIndex("fl_hip")].standing,
+                   20 * 3.14159265358979323846 / 180);
+  toml = test::Replace(toml, "fl_knee = -0.7", "fl_hip = 0.3");
+  EXPECT_EQ(test::RobotError(test::TinyMjcf(), toml),
+            "robot.toml:" + std::to_string(test::LineOf(toml, "fl_hip = 0.3")) +
+                ": [standing.pose_rad] 'fl_hip' is in both pose_deg and pose_rad");
+}
+
+// [servo] from_motors drives torque motors as position servos, with kp and kd per joint where
+// given; the gains are refused anywhere else.
+TEST(RobotToml, TorqueMotorsFromMotorsWithGivenGains) {
+  std::string mjcf = test::TinyMjcf();
+  const std::string servo = "<position name=\"fl_hip\" joint=\"fl_hip\"";
+  const size_t at = mjcf.find(servo);
+  ASSERT_NE(at, std::string::npos);
+  mjcf.replace(at, mjcf.find("/>", at) + 2 - at,
+               "<motor name=\"fl_hip\" joint=\"fl_hip\" gear=\"2\" ctrllimited=\"true\" "
+               "ctrlrange=\"-0.25 0.25\"/>");
+  // Without from_motors the motor is passed over, as robot folders always did.
+  EXPECT_EQ(test::RobotError(mjcf, test::kTinyToml),
+            "robot.toml:15: [legs] joint 'fl_hip' has no position actuator (its actuator 'fl_hip' "
+            "is a torque motor: [servo] from_motors = true drives it as one)");
+  const std::string base =
+      test::Replace(test::kTinyToml, "[servo]\n", "[servo]\nfrom_motors = true\n");
+  std::string toml = base + "[servo.joints.fl_hip]\nkp = 4.0\nkd = 0.125\n";
+  const auto robot = Robot::FromStrings(mjcf, toml);
+  const ActuatedJoint& j = robot->joints()[robot->JointIndex("fl_hip")];
+  const mjModel* m = robot->model();
+  EXPECT_EQ(m->actuator_gainprm[j.actuator_id * mjNGAIN], 4.0);
+  EXPECT_EQ(m->actuator_biasprm[j.actuator_id * mjNBIAS + 1], -4.0);
+  EXPECT_EQ(j.torque, 0.5);  // 0.25 x gear 2
+  // kd is added to the joint's own damping.
+  EXPECT_DOUBLE_EQ(m->dof_damping[j.dof_adr], test::TinyOptions{}.damping + 0.125);
+  const auto inferred = Robot::FromStrings(mjcf, base);
+  EXPECT_NE(inferred->model()->actuator_gainprm[j.actuator_id * mjNGAIN], 4.0);
+
+  toml = std::string(test::kTinyToml) + "[servo.joints.fl_hip]\nkp = 4.0\n";
+  EXPECT_EQ(test::RobotError(mjcf, toml),
+            "robot.toml:" + std::to_string(test::LineOf(toml, "kp = 4.0")) +
+                ": [servo.joints.fl_hip] 'kp' is for torque motors: it needs [servo] from_motors "
+                "= true (a <position> servo's kp is the MJCF's)");
+  toml = base + "[servo.joints.fr_hip]\nkd = 0.1\n";
+  EXPECT_EQ(test::RobotError(mjcf, toml),
+            "robot.toml:" + std::to_string(test::LineOf(toml, "kd = 0.1")) +
+                ": [servo.joints.fr_hip] joint 'fr_hip' is not driven by a torque motor");
+  toml = base + "[servo.joints.fl_hip]\nkp = -1.0\n";
+  EXPECT_EQ(test::RobotError(mjcf, toml),
+            "robot.toml:" + std::to_string(test::LineOf(toml, "kp = -1.0")) +
+                ": [servo.joints.fl_hip] 'kp' must be > 0, got -1");
+  toml = test::Replace(test::kTinyToml, "[servo]\n", "[servo]\nfrom_motors = 1\n");
+  EXPECT_EQ(test::RobotError(mjcf, toml),
+            "robot.toml:" + std::to_string(test::LineOf(toml, "from_motors = 1")) +
+                ": [servo] 'from_motors' must be true or false");
 }
 
 }  // namespace

@@ -11,11 +11,15 @@
 
 #include "../test_util.hpp"
 #include "evogait/sim/robot.hpp"
+#include "numbered_urdf.hpp"
 
 namespace evogait {
 namespace {
 
 namespace fs = std::filesystem;
+using test::Numbered;
+using test::ReplaceAll;
+using test::WriteStlCube;
 
 // A folder of URDF files, removed at the end.
 struct UrdfFolder {
@@ -32,13 +36,6 @@ struct UrdfFolder {
     return dir / name;
   }
 };
-
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  for (size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += to.size()) {
-    s.replace(p, from.size(), to);
-  }
-  return s;
-}
 
 constexpr const char* kStick = R"(<robot name="stick">
   <link name="base"><inertial><mass value="0.5"/><inertia ixx="0.001" iyy="0.001" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial>
@@ -93,7 +90,7 @@ TEST(Urdf, MjcfIsMujocosWithTheAdditions) {
 </mujoco>
 )";
   EXPECT_EQ(robot->model_text(),
-            Replace(expected, "DIR", fs::weakly_canonical(folder.dir).string()));
+            ReplaceAll(expected, "DIR", fs::weakly_canonical(folder.dir).string()));
   EXPECT_EQ(notes[0], "added a floor plane (the URDF has none)");
   EXPECT_EQ(notes[1], "added a free joint to the root body");
   EXPECT_EQ(notes[2], "added 1 position servos (kp = 10 x URDF effort, force range = effort)");
@@ -101,54 +98,6 @@ TEST(Urdf, MjcfIsMujocosWithTheAdditions) {
   const auto again = Robot::FromModelString(robot->model_text(), "stick");
   EXPECT_EQ(again->model()->nq, robot->model()->nq);
   EXPECT_EQ(again->joints()[0].torque, 1.5);
-}
-
-// Twelve joints named by numbers, as many quadruped URDFs name them; feet on fixed joints.
-constexpr const char* kNumbered = R"(<?xml version="1.0"?>
-<robot name="numbered">
-  <link name="base">
-    <inertial><mass value="1.2"/><inertia ixx="0.002" ixy="0" ixz="0" iyy="0.004" iyz="0" izz="0.005"/></inertial>
-    <collision><geometry><box size="0.26 0.14 0.05"/></geometry></collision>
-  </link>
-  LEGS
-</robot>
-)";
-
-// One leg: hip roll, thigh and knee pitch (joints FIRST, FIRST+1, FIRST+2), a fixed foot.
-std::string NumberedLeg(const std::string& leg, double x, double y, int first) {
-  std::string s;
-  const char* parts[] = {"hip", "thigh", "shin"};
-  for (int k = 0; k < 3; ++k) {
-    const std::string link = leg + "_" + parts[k];
-    const std::string parent = k == 0 ? "base" : leg + "_" + parts[k - 1];
-    const std::string origin = k == 0   ? std::to_string(x) + " " + std::to_string(y) + " 0"
-                               : k == 1 ? "0 0 0"
-                                        : "0 0 -0.08";
-    s += "<link name=\"" + link +
-         "\"><inertial><mass value=\"0.08\"/><inertia ixx=\"2e-5\" iyy=\"2e-5\" izz=\"1e-5\" "
-         "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
-         "<collision><origin xyz=\"0 0 -0.04\"/><geometry><cylinder length=\"0.08\" "
-         "radius=\"0.01\"/></geometry></collision></link>\n"
-         "<joint name=\"" +
-         std::to_string(first + k) + "\" type=\"revolute\"><parent link=\"" + parent +
-         "\"/><child link=\"" + link + "\"/><origin xyz=\"" + origin + "\"/><axis xyz=\"" +
-         (k == 0 ? "1 0 0" : "0 1 0") + "\"/><limit lower=\"-1\" upper=\"1\" effort=\"" +
-         std::to_string(1 + k) + "\" velocity=\"8\"/></joint>\n";
-  }
-  s += "<link name=\"" + leg +
-       "_foot\"><inertial><mass value=\"0.02\"/><inertia ixx=\"1e-6\" iyy=\"1e-6\" izz=\"1e-6\" "
-       "ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial><collision><geometry><sphere "
-       "radius=\"0.015\"/></geometry></collision></link>\n"
-       "<joint name=\"" +
-       leg + "_fixed\" type=\"fixed\"><parent link=\"" + leg + "_shin\"/><child link=\"" + leg +
-       "_foot\"/><origin xyz=\"0 0 -0.08\"/></joint>\n";
-  return s;
-}
-
-std::string Numbered() {
-  return Replace(kNumbered, "LEGS",
-                 NumberedLeg("fl", 0.1, 0.06, 0) + NumberedLeg("fr", 0.1, -0.06, 3) +
-                     NumberedLeg("rl", -0.1, 0.06, 6) + NumberedLeg("rr", -0.1, -0.06, 9));
 }
 
 TEST(Urdf, JointsNamedByNumbersAndFixedFeet) {
@@ -172,18 +121,18 @@ TEST(Urdf, JointsNamedByNumbersAndFixedFeet) {
 TEST(Urdf, CommentsQuotesAttributeOrderAndUnknownElementsChangeNothing) {
   UrdfFolder folder;
   const std::string plain = Numbered();
-  std::string noisy = Replace(plain, "<robot name=\"numbered\">",
-                              "<!-- <robot name=\"fake\"><mujoco/> -->\n"
-                              "<robot name='numbered'>"
-                              "<!-- <joint name=\"0\"><limit effort=\"99\"/></joint> -->");
-  noisy = Replace(noisy, "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"8\"/>",
-                  "<limit velocity='8' effort = '1' upper=\"1\" lower='-1' />");
-  noisy = Replace(noisy, "<link name=\"fl_hip\">",
-                  "<link name=\"fl_hip\"><contact><lateral_friction value=\"1.0\"/></contact>");
-  noisy = Replace(noisy, "</robot>",
-                  "<transmission name=\"t0\"><joint name=\"0\"><hardwareInterface>Effort"
-                  "</hardwareInterface></joint></transmission>\n"
-                  "<gazebo reference=\"base\"><mu1>0.9</mu1></gazebo>\n</robot>");
+  std::string noisy = ReplaceAll(plain, "<robot name=\"numbered\">",
+                                 "<!-- <robot name=\"fake\"><mujoco/> -->\n"
+                                 "<robot name='numbered'>"
+                                 "<!-- <joint name=\"0\"><limit effort=\"99\"/></joint> -->");
+  noisy = ReplaceAll(noisy, "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"8\"/>",
+                     "<limit velocity='8' effort = '1' upper=\"1\" lower='-1' />");
+  noisy = ReplaceAll(noisy, "<link name=\"fl_hip\">",
+                     "<link name=\"fl_hip\"><contact><lateral_friction value=\"1.0\"/></contact>");
+  noisy = ReplaceAll(noisy, "</robot>",
+                     "<transmission name=\"t0\"><joint name=\"0\"><hardwareInterface>Effort"
+                     "</hardwareInterface></joint></transmission>\n"
+                     "<gazebo reference=\"base\"><mu1>0.9</mu1></gazebo>\n</robot>");
   // The same folder: the compiler's meshdir is the URDF's.
   const auto a = Robot::FromModel(folder.Write("numbered.urdf", plain));
   const std::string text = a->model_text();
@@ -196,7 +145,7 @@ TEST(Urdf, CommentsQuotesAttributeOrderAndUnknownElementsChangeNothing) {
 // MuJoCo reads the URDF with every element on its own line, so its messages name the user's.
 TEST(Urdf, MujocosMessagesNameTheUrdfsLines) {
   UrdfFolder folder;
-  const std::string urdf = Replace(kStick, "<child link=\"leg\"/>", "<child link=\"arm\"/>");
+  const std::string urdf = ReplaceAll(kStick, "<child link=\"leg\"/>", "<child link=\"arm\"/>");
   const fs::path path = folder.Write("stick.urdf", urdf);
   const std::string error = test::ErrorOf([&] { Robot::FromModel(path); });
   EXPECT_EQ(error.rfind(path.string() + ": MuJoCo: ", 0), 0u) << error;
@@ -221,7 +170,8 @@ TEST(Urdf, NotARobotOrABadEffortIsNamed) {
   const fs::path mjcf = folder.Write("m.urdf", "<mujoco/>\n");
   EXPECT_EQ(test::ErrorOf([&] { Robot::FromModel(mjcf); }),
             mjcf.string() + ": not a URDF (no <robot> element)");
-  const fs::path bad = folder.Write("e.urdf", Replace(kStick, "effort=\"1.5\"", "effort=\"lots\""));
+  const fs::path bad =
+      folder.Write("e.urdf", ReplaceAll(kStick, "effort=\"1.5\"", "effort=\"lots\""));
   EXPECT_EQ(test::ErrorOf([&] { Robot::FromModel(bad); }),
             bad.string() + ":7: joint 'hip': <limit effort=\"lots\"> must be a finite number");
 }
@@ -230,34 +180,15 @@ TEST(Urdf, NotARobotOrABadEffortIsNamed) {
 // compiler settings are MuJoCo's, not evogait's.
 TEST(Urdf, ItsOwnMujocoElementIsKept) {
   UrdfFolder folder;
-  const std::string urdf = Replace(kStick, "<robot name=\"stick\">",
-                                   "<robot name=\"stick\">\n<mujoco><compiler fusestatic=\"false\" "
-                                   "meshdir=\"assets/\"/></mujoco>");
+  const std::string urdf =
+      ReplaceAll(kStick, "<robot name=\"stick\">",
+                 "<robot name=\"stick\">\n<mujoco><compiler fusestatic=\"false\" "
+                 "meshdir=\"assets/\"/></mujoco>");
   const auto robot = Robot::FromModel(folder.Write("stick.urdf", urdf));
   EXPECT_NE(robot->model_text().find("<compiler angle=\"radian\" meshdir=\"assets/\""),
             std::string::npos)
       << robot->model_text();
   EXPECT_EQ(robot->torso_body(), mj_name2id(robot->model(), mjOBJ_BODY, "base"));
-}
-
-// A binary STL cube of half-size h (12 triangles).
-void WriteStlCube(const fs::path& path, float h) {
-  const float v[8][3] = {{-h, -h, -h}, {-h, -h, h}, {-h, h, -h}, {-h, h, h},
-                         {h, -h, -h},  {h, -h, h},  {h, h, -h},  {h, h, h}};
-  const int f[12][3] = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5}, {0, 4, 5}, {0, 5, 1},
-                        {2, 3, 7}, {2, 7, 6}, {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
-  std::ofstream out(path, std::ios::binary);
-  const std::string header(80, '\0');
-  out.write(header.data(), header.size());
-  const uint32_t n = 12;
-  out.write(reinterpret_cast<const char*>(&n), sizeof n);
-  const float normal[3] = {0, 0, 0};
-  const uint16_t attr = 0;
-  for (const auto& t : f) {
-    out.write(reinterpret_cast<const char*>(normal), sizeof normal);
-    for (int k : t) out.write(reinterpret_cast<const char*>(v[k]), sizeof v[k]);
-    out.write(reinterpret_cast<const char*>(&attr), sizeof attr);
-  }
 }
 
 // A ROS-style package: urdf/ and meshes/ side by side, meshes named package://PKG/meshes/...
