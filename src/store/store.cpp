@@ -95,7 +95,18 @@ RunStore::RunStore(const std::string& path, Mode mode) : path_(path) {
                       path, schema, kStoreSchemaVersion));
     }
     if (writable) {
-      Exec(db_, path_, "PRAGMA journal_mode = WAL");
+      // Switching a fresh file to WAL takes an exclusive lock, and SQLite answers SQLITE_BUSY
+      // at once (no busy handler) while another process reads it: retry within the timeout.
+      // Once in WAL (it persists in the file) the pragma changes nothing.
+      for (int waited_ms = 0;; waited_ms += 10) {
+        const int rc = sqlite3_exec(db_, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+        if (rc == SQLITE_OK) break;
+        if ((rc != SQLITE_BUSY && rc != SQLITE_LOCKED) || waited_ms >= kBusyTimeoutMs) {
+          Exec(db_, path_, "PRAGMA journal_mode = WAL");  // throws, naming the error
+          break;
+        }
+        sqlite3_sleep(10);
+      }
       // A process killed (even kill -9) loses nothing committed in WAL mode with NORMAL; only a
       // power cut may drop the last generations, never corrupt the file.
       Exec(db_, path_, "PRAGMA synchronous = NORMAL");
