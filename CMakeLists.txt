@@ -82,6 +82,7 @@ add_library(evogait
   src/sim/robot_toml.cpp
   src/sim/robot_toml_defaults.cpp
   src/sim/robot_folder.cpp
+  src/sim/bare_mjcf.cpp
   src/sim/inference.cpp
   src/sim/motors.cpp
   src/sim/robot.cpp
@@ -200,6 +201,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/sim/robot_toml_test.cpp
     tests/sim/urdf_test.cpp
     tests/sim/robot_folder_test.cpp
+    tests/sim/bare_mjcf_test.cpp
     tests/sim/inference_test.cpp
     tests/sim/metrics_test.cpp
     tests/sim/imu_test.cpp

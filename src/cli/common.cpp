@@ -94,6 +94,9 @@ void AddConfigOptions(CLI::App& cmd, ConfigOptions& o, const std::string& budget
       ->capture_default_str();
   cmd.add_option("--model", c.model,
                  "An MJCF or URDF file with no robot.toml: torso, joints and feet are inferred");
+  cmd.add_option("--mesh-path", c.mesh_paths,
+                 "With a --model URDF: a folder to look for its meshes in (a ROS package, or a "
+                 "folder of packages, as ROS_PACKAGE_PATH); repeatable");
   cmd.add_flag("--no-stand", o.no_stand,
                "With --model: stand the robot in qpos0 when the model has no keyframe, instead "
                "of searching for a standing pose first (`evogait stand`)");
@@ -122,6 +125,9 @@ void AddRobotChoice(CLI::App& cmd, RobotChoice& choice, const std::string& robot
   CLI::Option* model =
       cmd.add_option("--model", choice.model, "An MJCF or URDF file with no robot.toml");
   robot->excludes(model);
+  cmd.add_option("--mesh-path", choice.mesh_paths,
+                 "With a --model URDF: a folder to look for its meshes in (a ROS package, or a "
+                 "folder of packages, as ROS_PACKAGE_PATH); repeatable");
 }
 
 std::shared_ptr<const Robot> LoadChosenRobot(const RobotChoice& choice, const std::string& command,
@@ -129,7 +135,10 @@ std::shared_ptr<const Robot> LoadChosenRobot(const RobotChoice& choice, const st
   if (choice.robot.empty() && choice.model.empty()) {
     throw std::invalid_argument(command + ": give " + robot_option + " or --model");
   }
-  return choice.model.empty() ? Robot::Load(choice.robot) : Robot::FromModel(choice.model);
+  return choice.model.empty()
+             ? Robot::Load(choice.robot)
+             : Robot::FromModel(choice.model, nullptr,
+                                {choice.mesh_paths.begin(), choice.mesh_paths.end()});
 }
 
 LearnConfig ConfigOptions::Build() const {
@@ -137,6 +146,7 @@ LearnConfig ConfigOptions::Build() const {
   if (!config_file.empty()) config.LoadToml(config_file);
   if (Given("--robot")) config.robot = given.robot;
   if (Given("--model")) config.model = given.model;
+  if (Given("--mesh-path")) config.mesh_paths = given.mesh_paths;
   if (no_stand) config.stand = false;
   if (Given("--task")) config.task = given.task;
   if (Given("--gait")) config.gait = given.gait;

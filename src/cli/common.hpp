@@ -43,6 +43,7 @@ void AddConfigOptions(CLI::App& cmd, ConfigOptions& o, const std::string& budget
 // names its option or positional) or --model, one of the two.
 struct RobotChoice {
   std::string robot, model;
+  std::vector<std::string> mesh_paths;
 };
 void AddRobotChoice(CLI::App& cmd, RobotChoice& choice, const std::string& robot_option);
 // Loads it; throws std::invalid_argument "COMMAND: give ROBOT_OPTION or --model" for neither.

@@ -112,25 +112,40 @@ nlohmann::json CheckJson(const Robot& r) {
           {"warnings", Warnings(r)}};
 }
 
-// A part of the check that two loads of one robot must agree on: all but where it came from.
+// What two loads of one robot must agree on for their runs to agree: every part by id and value
+// (names aside: robot init may name a foot the bare model left unnamed), and the servo gains.
 nlohmann::json Comparable(const Robot& r) {
   nlohmann::json j = CheckJson(r);
-  j.erase("source");
-  j.erase("standing_source");
-  j.erase("warnings");
+  for (const char* k : {"source", "standing_source", "warnings", "feet", "legs", "torso",
+                        "accelerometer", "gyro"}) {
+    j.erase(k);
+  }
+  j["feet"] = r.feet();
+  j["torso"] = r.torso_body();
+  j["imu"] = {r.accelerometer_adr(), r.gyro_adr()};
+  for (const Leg& leg : r.legs()) j["legs"].push_back({leg.joints, leg.foot});
+  j["fall"] = {r.fall().min_torso_height, r.fall().max_tilt, r.fall().min_duration};
+  const mjModel* m = r.model();
+  for (int a = 0; a < m->nu; ++a) {
+    j["actuators"].push_back({m->actuator_gainprm[a * mjNGAIN],
+                              m->actuator_biasprm[a * mjNBIAS + 1], m->actuator_forcerange[2 * a],
+                              m->actuator_forcerange[2 * a + 1], m->actuator_gear[6 * a]});
+  }
+  j["damping"] = std::vector<double>(m->dof_damping, m->dof_damping + m->nv);
   return j;
 }
 
 // Writes the folder of `model` to `dir` as a whole or not at all: into a temporary folder beside
 // it, checked to load as the bare model does, then renamed.
-void InitFolder(const std::filesystem::path& model, const std::filesystem::path& dir, uint64_t seed,
-                int workers, bool stand) {
+void InitFolder(const std::filesystem::path& model, const std::filesystem::path& dir,
+                const std::vector<std::filesystem::path>& mesh_paths, uint64_t seed, int workers,
+                bool stand) {
   namespace fs = std::filesystem;
   if (fs::exists(dir) && !(fs::is_directory(dir) && fs::is_empty(dir))) {
     throw std::invalid_argument(dir.string() + ": already exists; robot init writes a new folder");
   }
   std::vector<std::string> inferred;
-  std::shared_ptr<const Robot> robot = Robot::FromModel(model, &inferred);
+  std::shared_ptr<const Robot> robot = Robot::FromModel(model, &inferred, mesh_paths);
   std::vector<double> pose;
   std::string source;
   if (robot->standing_source() == "qpos0" && stand) {
@@ -149,7 +164,10 @@ void InitFolder(const std::filesystem::path& model, const std::filesystem::path&
     robot = robot->WithStandingPose(pose, "found by stand");
     std::cerr << "robot init: standing pose " << source << "\n";
   }
-  const RobotFolder folder = RobotFolderOf(model, pose, source);
+  const RobotFolder folder = RobotFolderOf(model, pose, source, mesh_paths);
+  for (const std::string& line : inferred) {
+    if (line.rfind("warning: ", 0) == 0) std::cerr << "robot init: " << line << "\n";
+  }
 
   const fs::path tmp = dir.string() + ".evogait-tmp";
   fs::remove_all(tmp);
@@ -228,6 +246,7 @@ void AddRobot(CLI::App& app, int& status) {
     RobotChoice robot;
     bool json = false;
     std::string init_model, init_out;
+    std::vector<std::string> mesh_paths;
     uint64_t seed = 1;
     int workers = 0;
     bool no_stand = false;
@@ -263,6 +282,9 @@ void AddRobot(CLI::App& app, int& status) {
       "DIR` then runs as `evogait learn --model FILE` (same seed, same run).");
   init->add_option("--model", o->init_model, "The model file (.xml or .urdf)")->required();
   init->add_option("-o,--out", o->init_out, "The folder to write (new, or empty)")->required();
+  init->add_option("--mesh-path", o->mesh_paths,
+                   "With a URDF: a folder to look for its meshes in (a ROS package, or a folder of "
+                   "packages, as ROS_PACKAGE_PATH); repeatable");
   init->add_option("--seed", o->seed, "Seed of the standing-pose search (learn's --seed)")
       ->capture_default_str();
   init->add_option("--workers", o->workers,
@@ -275,7 +297,8 @@ void AddRobot(CLI::App& app, int& status) {
     const int workers =
         o->workers > 0 ? o->workers
                        : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
-    InitFolder(o->init_model, o->init_out, o->seed, workers, !o->no_stand);
+    InitFolder(o->init_model, o->init_out, {o->mesh_paths.begin(), o->mesh_paths.end()}, o->seed,
+               workers, !o->no_stand);
     status = 0;
   });
 }

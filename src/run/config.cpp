@@ -225,6 +225,7 @@ nlohmann::json LearnConfig::ToJson() const {
                       {"reference_names", reference_names}};
   if (live.enabled) j["live"] = live;
   if (!standing_pose.empty()) j["standing_pose"] = standing_pose;
+  if (!mesh_paths.empty()) j["mesh_paths"] = mesh_paths;
   return j;
 }
 
@@ -259,6 +260,7 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
   c.reference_names = j.value("reference_names", std::vector<std::string>{});
   if (j.contains("live")) c.live = j.at("live").get<LiveSettings>();
   c.standing_pose = j.value("standing_pose", std::vector<double>{});
+  c.mesh_paths = j.value("mesh_paths", std::vector<std::string>{});
   return c;
 }
 

@@ -57,8 +57,10 @@ void AddDefaults(nlohmann::json& settings, const nlohmann::json& defaults) {
 
 std::shared_ptr<const Robot> LoadRobot(const LearnConfig& config,
                                        std::vector<std::string>* inferred) {
-  return config.model.empty() ? Robot::Load(config.robot)
-                              : Robot::FromModel(config.model, inferred);
+  return config.model.empty()
+             ? Robot::Load(config.robot)
+             : Robot::FromModel(config.model, inferred,
+                                {config.mesh_paths.begin(), config.mesh_paths.end()});
 }
 
 // A bare model that stands in nothing but qpos0: the standing-pose search, its pose recorded

@@ -122,7 +122,9 @@ void CheckGrid(const std::vector<GridPoint>& points, std::shared_ptr<const Robot
   if (!robot) {
     // Loaded once, outside the grid's messages: the robot is not the grid's.
     const LearnConfig& c = points.front().config;
-    robot = c.model.empty() ? Robot::Load(c.robot) : Robot::FromModel(c.model);
+    robot = c.model.empty()
+                ? Robot::Load(c.robot)
+                : Robot::FromModel(c.model, nullptr, {c.mesh_paths.begin(), c.mesh_paths.end()});
   }
   for (const GridPoint& p : points) {
     if (p.repeat != 0) continue;  // the seed does not change what is valid

@@ -9,7 +9,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -42,6 +44,20 @@ std::string SaveLastXml(const mjModel* m, const std::string& shown_name) {
 
 }  // namespace
 
+std::string OneLine(const std::string& message) {
+  std::vector<std::string> lines;
+  std::istringstream in(message);
+  for (std::string line; std::getline(in, line);) {
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    if (!line.empty() && line.back() == ':' && lines.empty()) line.pop_back();
+    if (!line.empty()) lines.push_back(line);
+  }
+  if (lines.empty()) return "";
+  std::string out = lines[0];
+  for (size_t i = 1; i < lines.size(); ++i) out += (i == 1 ? " (" : ", ") + lines[i];
+  return lines.size() > 1 ? out + ")" : out;
+}
+
 std::string ReadFile(const std::filesystem::path& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path.string() + ": cannot read " + what);
@@ -72,7 +88,7 @@ ModelPtr LoadFromText(const std::string& text, const std::string& vfs_name,
     m.reset(mj_loadXML(vfs_name.c_str(), vfs.get(), err, sizeof err));
     if (m && saved) *saved = SaveLastXml(m.get(), shown_name);
   }
-  if (!m) throw std::invalid_argument(shown_name + ": MuJoCo: " + err);
+  if (!m) throw std::invalid_argument(shown_name + ": MuJoCo: " + OneLine(err));
   return m;
 }
 
@@ -83,37 +99,63 @@ ModelPtr LoadFromFile(const std::filesystem::path& path) {
     std::lock_guard lock(LoadMutex());
     m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
   }
-  if (!m) throw std::invalid_argument(path.string() + ": MuJoCo: " + err);
+  if (!m) throw std::invalid_argument(path.string() + ": MuJoCo: " + OneLine(err));
   return ModelPtr(m);
 }
 
-std::string MeshFolder(const std::vector<std::string>& mesh_files,
-                       const std::filesystem::path& model) {
+std::filesystem::path FindMesh(const std::string& mesh_file, const std::filesystem::path& model,
+                               const std::vector<std::filesystem::path>& mesh_paths,
+                               std::vector<std::string>* looked) {
   namespace fs = std::filesystem;
   const fs::path base = fs::absolute(model).parent_path();
-  std::vector<std::string> dirs;
-  for (std::string file : mesh_files) {
-    std::vector<fs::path> candidates;
-    if (file.rfind("package://", 0) == 0) {
-      const size_t slash = file.find('/', std::strlen("package://"));
-      const std::string rest = slash == std::string::npos ? "" : file.substr(slash + 1);
-      for (fs::path d = base; !d.empty(); d = d.parent_path()) {
-        candidates.push_back(d / rest);
-        if (d == d.root_path()) break;
+  std::string file = mesh_file;
+  std::vector<fs::path> candidates;
+  if (file.rfind("package://", 0) == 0) {
+    const size_t start = std::strlen("package://");
+    const size_t slash = file.find('/', start);
+    const std::string package = file.substr(start, slash - start);
+    const std::string rest = slash == std::string::npos ? "" : file.substr(slash + 1);
+    // As ROS finds packages: in the folders given (each a package or a folder of packages),
+    // in ROS_PACKAGE_PATH, then the URDF's own package (a folder above it).
+    std::vector<fs::path> roots = mesh_paths;
+    if (const char* ros = std::getenv("ROS_PACKAGE_PATH")) {
+      std::istringstream in(ros);
+      for (std::string dir; std::getline(in, dir, ':');) {
+        if (!dir.empty()) roots.push_back(dir);
       }
+    }
+    for (const fs::path& r : roots) {
+      candidates.push_back(r / package / rest);
+      candidates.push_back(r / rest);
+    }
+    for (fs::path d = base; !d.empty(); d = d.parent_path()) {
+      candidates.push_back(d / rest);
+      if (d == d.root_path()) break;
+    }
+  } else {
+    if (file.rfind("file://", 0) == 0) file = file.substr(std::strlen("file://"));
+    if (fs::path(file).is_absolute()) {
+      candidates.push_back(file);
     } else {
-      if (file.rfind("file://", 0) == 0) file = file.substr(std::strlen("file://"));
-      candidates.push_back(fs::path(file).is_absolute() ? fs::path(file) : base / file);
+      candidates.push_back(base / file);
+      for (const fs::path& r : mesh_paths) candidates.push_back(r / file);
     }
-    const auto found = std::find_if(candidates.begin(), candidates.end(),
-                                    [](const fs::path& c) { return fs::is_regular_file(c); });
-    if (found == candidates.end()) {
-      std::vector<std::string> looked;
-      for (const fs::path& c : candidates) looked.push_back(c.string());
-      throw std::invalid_argument(fmt::format("{}: mesh '{}' not found (looked for {})",
-                                              model.string(), file, fmt::join(looked, ", ")));
-    }
-    const std::string dir = fs::weakly_canonical(*found).parent_path().string() + "/";
+  }
+  for (const fs::path& c : candidates) {
+    if (fs::is_regular_file(c)) return fs::weakly_canonical(c);
+  }
+  if (looked) {
+    looked->clear();
+    for (const fs::path& c : candidates) looked->push_back(c.string());
+  }
+  return {};
+}
+
+std::string MeshFolder(const std::vector<std::filesystem::path>& found,
+                       const std::filesystem::path& model) {
+  std::vector<std::string> dirs;
+  for (const std::filesystem::path& f : found) {
+    const std::string dir = f.parent_path().string() + "/";
     if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) dirs.push_back(dir);
   }
   if (dirs.size() > 1) {

@@ -17,6 +17,9 @@ struct ModelDeleter {
 };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 
+// MuJoCo's multi-line message as one line: "first line (second, third)".
+std::string OneLine(const std::string& message);
+
 // The whole file. Throws std::invalid_argument "PATH: cannot read WHAT".
 std::string ReadFile(const std::filesystem::path& path, const std::string& what);
 
@@ -29,13 +32,19 @@ ModelPtr LoadFromText(const std::string& text, const std::string& vfs_name,
 // Loads an MJCF file (its meshes and includes resolve against its folder).
 ModelPtr LoadFromFile(const std::filesystem::path& path);
 
-// The one folder holding a model's meshes, given each mesh file name as the model writes it:
-// relative to the model's folder, absolute, file://PATH, or package://PKG/REST looked for in the
-// model's folder and the folders above it (a ROS package's layout). Empty when there are no
-// meshes. MuJoCo 2.2.2's URDF import keeps only the file name of each mesh and looks for it in
-// the compiler's meshdir, hence one folder. Throws std::invalid_argument naming the model and a
-// mesh that is not found (with where it was looked for), or the folders when there are several.
-std::string MeshFolder(const std::vector<std::string>& mesh_files,
+// Where the mesh a model names `mesh_file` is, as a canonical path: relative to the model's
+// folder (or one of `mesh_paths`), absolute, file://PATH, or package://PKG/REST, looked for as
+// ROS finds packages: DIR/PKG/REST and DIR/REST for each of `mesh_paths` and of the folders in
+// ROS_PACKAGE_PATH, then REST in the model's folder and each folder above it (the URDF's own
+// package). Empty when not found, `looked` then receiving every place tried.
+std::filesystem::path FindMesh(const std::string& mesh_file, const std::filesystem::path& model,
+                               const std::vector<std::filesystem::path>& mesh_paths,
+                               std::vector<std::string>* looked);
+
+// The one folder holding the meshes found (FindMesh), "" for none: MuJoCo 2.2.2's URDF import
+// keeps only the file name of each mesh and looks for it in the compiler's meshdir. Throws
+// std::invalid_argument naming the model and the folders when there are several.
+std::string MeshFolder(const std::vector<std::filesystem::path>& found,
                        const std::filesystem::path& model);
 
 }  // namespace evogait::sim

@@ -18,6 +18,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "bare_mjcf.hpp"
 #include "inference.hpp"
 #include "model_files.hpp"
 #include "motors.hpp"
@@ -121,16 +122,18 @@ std::string ObjectName(const mjModel* m, int type, int id) {
 }
 
 ModelPtr LoadModelFile(const std::filesystem::path& path, std::string* text,
-                       std::vector<std::string>* notes) {
+                       std::vector<std::string>* notes,
+                       const std::vector<std::filesystem::path>& mesh_paths, bool bare) {
   if (!std::filesystem::is_regular_file(path)) {
     throw std::invalid_argument(path.string() + ": no such model file");
   }
   if (Lower(path.extension().string()) == ".urdf") {
-    *text = UrdfToMjcf(path, notes);
+    *text = UrdfToMjcf(path, notes, mesh_paths);
     // Meshes of the URDF resolve against its folder: load the converted text from a file there
     // would write into the user's folder, so load through the VFS (mesh-free URDFs) instead.
     return LoadFromText(*text, path.stem().string() + ".xml", path.string());
   }
+  if (bare) return LoadBareMjcf(path, text, notes);
   *text = ReadFile(path, "the model");
   return LoadFromFile(path);
 }
@@ -220,10 +223,11 @@ std::shared_ptr<const Robot> Robot::Load(const std::string& name_or_path) {
   return LoadToml(built_in);
 }
 
-std::shared_ptr<const Robot> Robot::FromModel(const std::filesystem::path& model,
-                                              std::vector<std::string>* inferred) {
+std::shared_ptr<const Robot> Robot::FromModel(
+    const std::filesystem::path& model, std::vector<std::string>* inferred,
+    const std::vector<std::filesystem::path>& mesh_paths) {
   std::string text;
-  sim::ModelPtr m = sim::LoadModelFile(model, &text, inferred);
+  sim::ModelPtr m = sim::LoadModelFile(model, &text, inferred, mesh_paths, /*bare=*/true);
   sim::ServosFromMotors(m.get(), model.string(), inferred);
   sim::RobotParts parts = sim::InferRobot(m.get(), model.stem().string(), model.string(), inferred);
   return RobotLoader::Make(std::move(m), std::move(parts), model.string(), std::move(text));

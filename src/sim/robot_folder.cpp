@@ -373,10 +373,10 @@ class TomlWriter {
 }  // namespace
 
 RobotFolder RobotFolderOf(const fs::path& model, const std::vector<double>& pose,
-                          const std::string& pose_source) {
+                          const std::string& pose_source, const std::vector<fs::path>& mesh_paths) {
   std::string text;
   std::vector<std::string> inferred;
-  sim::ModelPtr m = sim::LoadModelFile(model, &text, &inferred);
+  sim::ModelPtr m = sim::LoadModelFile(model, &text, &inferred, mesh_paths, /*bare=*/true);
   const std::vector<sim::MotorServo> motors =
       sim::ServosFromMotors(m.get(), model.string(), &inferred);
   sim::RobotParts parts =

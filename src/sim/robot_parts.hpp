@@ -40,9 +40,12 @@ int JointIndex(const std::vector<ActuatedJoint>& joints, const std::string& name
 // An object's MuJoCo name, or "#ID" when it has none.
 std::string ObjectName(const mjModel* m, int type, int id);
 // Loads a model file: MJCF as it is, URDF converted (urdf.hpp). `text` receives the MJCF text
-// used; `notes` what the conversion added.
+// used; `notes` what the conversion added; `mesh_paths` where else a URDF's meshes may be. A
+// `bare` MJCF (no robot.toml) is completed as a URDF is (bare_mjcf.hpp).
 ModelPtr LoadModelFile(const std::filesystem::path& path, std::string* text,
-                       std::vector<std::string>* notes);
+                       std::vector<std::string>* notes,
+                       const std::vector<std::filesystem::path>& mesh_paths = {},
+                       bool bare = false);
 // The fall limits unless robot.toml says otherwise: the torso origin under 40 % of the
 // standing height, or tilted beyond 60°, for 0.2 s.
 FallLimits DefaultFall(double standing_height);

@@ -11,10 +11,15 @@ namespace evogait::sim {
 // Reads the URDF at `path` and returns complete MJCF text: MuJoCo's own import of it, with a
 // free joint on the root body, a floor when the model has no plane, and one position servo per
 // hinge or slide joint (kp = 10 x the URDF effort limit: full torque at 0.1 rad of error; force
-// range = the effort limit). `notes` receives one line per addition. Throws
+// range = the effort limit), <mimic> joints held to their master by a joint equality (and given
+// no servo). Collision meshes are looked for as FindMesh says (with `mesh_paths`); one not found
+// gives way to a box spanning its link, with a warning. `notes` receives one line per addition,
+// and one for the elements MuJoCo ignores (<transmission>, <gazebo>, <contact>). Throws
 // std::invalid_argument naming the file (and line) for XML that is not well-formed, a root
-// element other than <robot>, a bad effort limit, a mesh that is not found, or MuJoCo's
-// message.
-std::string UrdfToMjcf(const std::filesystem::path& path, std::vector<std::string>* notes);
+// element other than <robot>, links that are no tree (two parents, a loop, several roots, a
+// joint naming a missing link), a moving link of mass 0 or a negative mass, a bad effort limit
+// or <mimic>, or MuJoCo's message.
+std::string UrdfToMjcf(const std::filesystem::path& path, std::vector<std::string>* notes,
+                       const std::vector<std::filesystem::path>& mesh_paths = {});
 
 }  // namespace evogait::sim

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "../test_util.hpp"
 #include "evogait/sim/robot.hpp"
 #include "numbered_urdf.hpp"
+#include "test_models.hpp"
 
 namespace evogait {
 namespace {
@@ -142,14 +144,96 @@ TEST(Urdf, CommentsQuotesAttributeOrderAndUnknownElementsChangeNothing) {
   EXPECT_DOUBLE_EQ(b->joints()[0].torque, 1);
 }
 
-// MuJoCo reads the URDF with every element on its own line, so its messages name the user's.
+// MuJoCo reads the URDF with every element on its own line, so its messages name the user's,
+// on one line.
 TEST(Urdf, MujocosMessagesNameTheUrdfsLines) {
   UrdfFolder folder;
-  const std::string urdf = ReplaceAll(kStick, "<child link=\"leg\"/>", "<child link=\"arm\"/>");
+  const std::string urdf = ReplaceAll(kStick, "<sphere radius=\"0.02\"/>", "<sphere/>");
   const fs::path path = folder.Write("stick.urdf", urdf);
   const std::string error = test::ErrorOf([&] { Robot::FromModel(path); });
-  EXPECT_EQ(error.rfind(path.string() + ": MuJoCo: ", 0), 0u) << error;
-  EXPECT_NE(error.find("line 6"), std::string::npos) << error;
+  EXPECT_EQ(error, path.string() +
+                       ": MuJoCo: XML Error: required attribute missing: 'radius' (Element "
+                       "'sphere', line 5)");
+}
+
+// Links that are no tree, and masses a moving link cannot have, are named by element and line
+// before MuJoCo reads anything.
+TEST(Urdf, NotATreeOrABadMassIsNamed) {
+  UrdfFolder folder;
+  auto error = [&](const std::string& urdf) {
+    const fs::path path = folder.Write("t.urdf", urdf);
+    return ReplaceAll(test::ErrorOf([&] { Robot::FromModel(path); }), path.string(), "FILE");
+  };
+  const std::string numbered = Numbered();
+  const std::string close =
+      "<joint name=\"close\" type=\"revolute\"><parent link=\"fl_foot\"/><child "
+      "link=\"fr_foot\"/></joint>\n</robot>";
+  std::string urdf = ReplaceAll(numbered, "</robot>", close);
+  EXPECT_EQ(error(urdf), "FILE:" + std::to_string(test::LineOf(urdf, "name=\"close\"")) +
+                             ": joint 'close': link 'fr_foot' already has a parent (joint "
+                             "'fr_fixed', line " +
+                             std::to_string(test::LineOf(urdf, "name=\"fr_fixed\"")) +
+                             "); a URDF is a tree: close a loop with an MJCF <equality> instead");
+  urdf = ReplaceAll(numbered, "<child link=\"fl_hip\"/>", "<child link=\"fl_hips\"/>");
+  EXPECT_EQ(error(urdf), "FILE:" + std::to_string(test::LineOf(urdf, "fl_hips")) +
+                             ": joint '0': child link 'fl_hips' is not a <link> of the URDF");
+  // Two roots: the fl leg hangs from nothing.
+  urdf = ReplaceAll(numbered, "<parent link=\"base\"/><child link=\"fl_hip\"/>",
+                    "<parent link=\"fl_hip\"/><child link=\"fl_hip\"/>");
+  EXPECT_EQ(error(urdf),
+            "FILE: links 'fl_foot', 'fl_hip', 'fl_shin', 'fl_thigh' are not below the "
+            "root link: their joints form a loop; a URDF is a tree");
+  urdf = ReplaceAll(numbered, "</robot>", "<link name=\"spare\"/>\n</robot>");
+  EXPECT_EQ(error(urdf),
+            "FILE: links 'base', 'spare' have no parent joint; a URDF has one root link");
+  urdf = ReplaceAll(numbered, "<mass value=\"1.2\"/>", "<mass value=\"-1.2\"/>");
+  EXPECT_EQ(error(urdf), "FILE:" + std::to_string(test::LineOf(urdf, "-1.2")) +
+                             ": link 'base': <mass value=\"-1.2\"> must be > 0 (the link moves)");
+  const std::string thigh = "<link name=\"fl_thigh\"><inertial><mass value=\"0.08\"/>";
+  urdf = ReplaceAll(numbered, thigh, ReplaceAll(thigh, "0.08", "0"));
+  EXPECT_EQ(error(urdf), "FILE:" + std::to_string(test::LineOf(urdf, "fl_thigh\"><inertial")) +
+                             ": link 'fl_thigh': <mass value=\"0\"> must be > 0 (the link moves)");
+  // A massless link on a fixed joint moves with its parent: accepted.
+  const std::string foot = "<link name=\"fl_foot\"><inertial><mass value=\"0.02\"/>";
+  EXPECT_EQ(error(ReplaceAll(numbered, foot, ReplaceAll(foot, "0.02", "0"))), "no exception");
+}
+
+// A <mimic> joint follows its master through a joint equality and gets no servo; a continuous
+// joint is a hinge of range [-pi, pi]; <transmission>, <gazebo> and <contact> are ignored with
+// one notice.
+TEST(Urdf, MimicContinuousAndIgnoredElements) {
+  UrdfFolder folder;
+  std::string urdf = ReplaceAll(
+      Numbered(), "</robot>",
+      "<link name=\"tail\"><inertial><mass value=\"0.01\"/><inertia ixx=\"1e-6\" iyy=\"1e-6\" "
+      "izz=\"1e-6\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\n"
+      "<joint name=\"wag\" type=\"revolute\"><parent link=\"base\"/><child link=\"tail\"/>"
+      "<origin xyz=\"-0.13 0 0\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" "
+      "effort=\"1\" velocity=\"1\"/><mimic joint=\"0\" multiplier=\"-0.5\" offset=\"0.1\"/>"
+      "</joint>\n<transmission name=\"t\"><joint name=\"0\"/></transmission>\n"
+      "<gazebo reference=\"base\"/>\n</robot>");
+  urdf = ReplaceAll(urdf, "<joint name=\"1\" type=\"revolute\">",
+                    "<joint name=\"1\" type=\"continuous\">");
+  std::vector<std::string> notes;
+  const auto robot = Robot::FromModel(folder.Write("m.urdf", urdf), &notes);
+  const mjModel* m = robot->model();
+  EXPECT_EQ(robot->JointIndex("wag"), -1);
+  ASSERT_EQ(m->neq, 1);
+  EXPECT_EQ(m->eq_type[0], mjEQ_JOINT);
+  EXPECT_EQ(m->eq_obj1id[0], mj_name2id(m, mjOBJ_JOINT, "wag"));
+  EXPECT_EQ(m->eq_obj2id[0], mj_name2id(m, mjOBJ_JOINT, "0"));
+  EXPECT_EQ(m->eq_data[0 * mjNEQDATA + 0], 0.1);
+  EXPECT_EQ(m->eq_data[0 * mjNEQDATA + 1], -0.5);
+  const ActuatedJoint& wheel = robot->joints()[robot->JointIndex("1")];
+  EXPECT_DOUBLE_EQ(wheel.lo, -3.14159265358979323846);
+  EXPECT_DOUBLE_EQ(wheel.hi, 3.14159265358979323846);
+  EXPECT_EQ(notes[0],
+            "ignored 1 <transmission>, 1 <gazebo> (MuJoCo reads none of them; the "
+            "servos are evogait's)");
+  EXPECT_NE(std::find(notes.begin(), notes.end(),
+                      "joint 'wag' follows '0' (<mimic>: -0.5 x + 0.1), held by an equality, no "
+                      "servo"),
+            notes.end());
 }
 
 TEST(Urdf, MalformedXmlIsOneLineNamingFileAndLine) {
@@ -214,14 +298,44 @@ TEST(Urdf, MeshesInASubfolderOrAPackageAreFound) {
   EXPECT_EQ(robot->model()->nmesh, 2);
   EXPECT_EQ(robot->joints().size(), 1u);
 
-  // A mesh that is not there is named with where it was looked for.
+  // A mesh that is not there gives way to a box, with a warning saying where it was looked for.
   std::string missing = urdf;
   missing.replace(missing.find("leg.stl"), 7, "arm.stl");
   std::ofstream(pkg / "urdf" / "missing.urdf") << missing;
-  const std::string error = test::ErrorOf([&] { Robot::FromModel(pkg / "urdf" / "missing.urdf"); });
-  EXPECT_EQ(error, (pkg / "urdf" / "missing.urdf").string() +
-                       ": mesh '../meshes/arm.stl' not found " + "(looked for " +
-                       (pkg / "urdf" / "../meshes/arm.stl").string() + ")");
+  std::vector<std::string> notes;
+  const auto boxed = Robot::FromModel(pkg / "urdf" / "missing.urdf", &notes);
+  EXPECT_EQ(boxed->model()->nmesh, 1);
+  EXPECT_EQ(boxed->model()->geom_type[boxed->feet()[0]], mjGEOM_BOX);
+  EXPECT_EQ(notes[0], "warning: link 'leg': mesh '../meshes/arm.stl' not found (looked for " +
+                          (pkg / "urdf" / "../meshes/arm.stl").string() +
+                          "); a box of 0.02 x 0.02 x 0.02 m stands in (give --mesh-path DIR, or "
+                          "set ROS_PACKAGE_PATH)");
+
+  // A package elsewhere is found through the mesh paths: a folder of packages, or the package.
+  const fs::path elsewhere = fs::temp_directory_path() / "evogait_urdf_mesh_test_src";
+  fs::remove_all(elsewhere);
+  fs::create_directories(elsewhere / "urdf");
+  std::ofstream(elsewhere / "urdf" / "meshbot.urdf")
+      << ReplaceAll(urdf, "../meshes/leg.stl", "package://meshbot/meshes/leg.stl");
+  notes.clear();
+  EXPECT_EQ(Robot::FromModel(elsewhere / "urdf" / "meshbot.urdf", &notes)->model()->nmesh, 0);
+  EXPECT_EQ(notes[0].rfind("warning: link 'base': mesh 'package://meshbot/meshes/base.stl' not "
+                           "found (looked for ",
+                           0),
+            0u)
+      << notes[0];
+  const fs::path root = fs::temp_directory_path() / "evogait_urdf_mesh_test_root";
+  fs::remove_all(root);
+  fs::create_directories(root);
+  fs::rename(pkg, root / "meshbot");
+  EXPECT_EQ(Robot::FromModel(elsewhere / "urdf" / "meshbot.urdf", nullptr, {root})->model()->nmesh,
+            2);
+  EXPECT_EQ(Robot::FromModel(elsewhere / "urdf" / "meshbot.urdf", nullptr, {root / "meshbot"})
+                ->model()
+                ->nmesh,
+            2);
+  fs::remove_all(root);
+  fs::remove_all(elsewhere);
   fs::remove_all(pkg);
 }
 

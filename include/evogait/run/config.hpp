@@ -15,15 +15,16 @@
 namespace evogait {
 
 struct LearnConfig {
-  std::string robot = "quadruped";  // a built-in name or a robot.toml path
-  std::string task = "walk";        // walk, getup-front, getup-back, getup-side (task.hpp)
-  std::string model;                // --model FILE (MJCF or URDF) instead of a robot
-  std::string gait;                 // empty: the robot's default
-  std::string optimizer;            // empty: the robot's default
-  std::string fitness;              // empty: the robot's default
-  int64_t budget = 0;               // evaluations; 0: the default (DefaultBudget())
-  double time_limit = 0;            // s of wall time, an extra stop (0: none)
-  int workers = 0;                  // 0: one per core
+  std::string robot = "quadruped";      // a built-in name or a robot.toml path
+  std::string task = "walk";            // walk, getup-front, getup-back, getup-side (task.hpp)
+  std::string model;                    // --model FILE (MJCF or URDF) instead of a robot
+  std::vector<std::string> mesh_paths;  // --mesh-path DIR: where else a URDF's meshes may be
+  std::string gait;                     // empty: the robot's default
+  std::string optimizer;                // empty: the robot's default
+  std::string fitness;                  // empty: the robot's default
+  int64_t budget = 0;                   // evaluations; 0: the default (DefaultBudget())
+  double time_limit = 0;                // s of wall time, an extra stop (0: none)
+  int workers = 0;                      // 0: one per core
   uint64_t seed = 1;
   nlohmann::json optimizer_settings = nlohmann::json::object();
   nlohmann::json gait_settings = nlohmann::json::object();

@@ -150,9 +150,11 @@ class Robot {
   static std::shared_ptr<const Robot> Load(const std::string& name_or_path);
   // A model with no robot.toml (MJCF, or URDF converted and completed): infers the torso (the
   // root body), the actuated joints and the feet (lowest geoms of the leaf bodies). `inferred`
-  // receives one line per inference for the user.
-  static std::shared_ptr<const Robot> FromModel(const std::filesystem::path& model,
-                                                std::vector<std::string>* inferred = nullptr);
+  // receives one line per inference for the user. A URDF's meshes are looked for in
+  // `mesh_paths` too (folders of ROS packages, as ROS_PACKAGE_PATH, which is searched after).
+  static std::shared_ptr<const Robot> FromModel(
+      const std::filesystem::path& model, std::vector<std::string>* inferred = nullptr,
+      const std::vector<std::filesystem::path>& mesh_paths = {});
   // For tests: an inline MJCF string and robot.toml text.
   static std::shared_ptr<const Robot> FromStrings(const std::string& mjcf,
                                                   const std::string& robot_toml);

@@ -26,9 +26,11 @@ struct RobotFolder {
 // standing pose, with `pose_source` saying where it came from (a stand search, say). The model
 // is copied as it is unless an unnamed part robot.toml must name (a foot geom, the torso body, an
 // IMU sensor) needs a name; a URDF's model.xml is its MJCF with the meshes in meshes/.
-// Throws std::invalid_argument naming the model and what is wrong: the model's own errors, a file
-// it refers to outside its folder, a part that cannot be named.
+// `mesh_paths`: as Robot::FromModel's. Throws std::invalid_argument naming the model and what is
+// wrong: the model's own errors, a file it refers to outside its folder, a part that cannot be
+// named.
 RobotFolder RobotFolderOf(const std::filesystem::path& model, const std::vector<double>& pose = {},
-                          const std::string& pose_source = "");
+                          const std::string& pose_source = "",
+                          const std::vector<std::filesystem::path>& mesh_paths = {});
 
 }  // namespace evogait
