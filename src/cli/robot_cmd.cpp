@@ -38,6 +38,9 @@ double Shown(const mjModel* m, const ActuatedJoint& j, double v) {
 std::vector<std::string> Warnings(const Robot& r) {
   std::vector<std::string> w;
   const mjModel* m = r.model();
+  for (const std::string& note : r.model_notes()) {
+    if (note.rfind("warning: ", 0) == 0) w.push_back(note.substr(9));
+  }
   if (r.standing_source() == "qpos0") {
     w.push_back(
         "standing pose: qpos0 (no keyframe): `learn --model` searches one first; `evogait stand` "
@@ -105,6 +108,7 @@ nlohmann::json CheckJson(const Robot& r) {
           {"gyro", sensor(r.gyro_adr(), mjSENS_GYRO)},
           {"standing_source", r.standing_source()},
           {"standing_height_m", r.standing_height()},
+          {"model_notes", r.model_notes()},
           {"joints", joints},
           {"feet", feet},
           {"legs", legs},
@@ -117,7 +121,7 @@ nlohmann::json CheckJson(const Robot& r) {
 nlohmann::json Comparable(const Robot& r) {
   nlohmann::json j = CheckJson(r);
   for (const char* k : {"source", "standing_source", "warnings", "feet", "legs", "torso",
-                        "accelerometer", "gyro"}) {
+                        "accelerometer", "gyro", "model_notes"}) {
     j.erase(k);
   }
   j["feet"] = r.feet();
@@ -236,6 +240,12 @@ void PrintRobotCheck(const Robot& r, std::ostream& out) {
   }
   out << fmt::format("mirror    {} pairs{}{}\n", r.mirror().size(), pairs.empty() ? "" : ": ",
                      pairs);
+  bool first = true;
+  for (const std::string& note : r.model_notes()) {
+    if (note.rfind("warning: ", 0) == 0) continue;  // among the warnings below
+    out << (first ? "model     " : "          ") << note << "\n";
+    first = false;
+  }
   const std::vector<std::string> warnings = Warnings(r);
   if (!warnings.empty()) out << fmt::format("warnings  {}\n", warnings.size());
   for (const std::string& w : warnings) out << "  - " << w << "\n";

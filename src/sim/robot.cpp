@@ -35,6 +35,8 @@ namespace {
 
 bool IsPositionServo(const mjModel* m, int a) {
   if (m->actuator_trntype[a] != mjTRN_JOINT) return false;
+  // An integrator turns ctrl into a rate (intvelocity): its target is no joint angle.
+  if (m->actuator_dyntype[a] != mjDYN_NONE && m->actuator_dyntype[a] != mjDYN_FILTER) return false;
   if (m->actuator_gaintype[a] != mjGAIN_FIXED || m->actuator_biastype[a] != mjBIAS_AFFINE) {
     return false;
   }
@@ -98,6 +100,12 @@ std::vector<ActuatedJoint> CollectJoints(const mjModel* m, const std::string& wh
     }
     if (aj.lo > aj.hi) aj.lo = aj.hi = 0.5 * (aj.lo + aj.hi);
     aj.standing = std::clamp(0.0, aj.lo, aj.hi);
+    // A speed limit the model carries (a URDF's <limit velocity>, urdf.hpp).
+    const std::string speed = kSpeedPrefix + aj.name;
+    if (const int n = mj_name2id(m, mjOBJ_NUMERIC, speed.c_str());
+        n >= 0 && m->numeric_size[n] > 0) {
+      aj.speed = std::max(0.0, m->numeric_data[m->numeric_adr[n]]);
+    }
     if (m->actuator_forcelimited[a]) {
       aj.torque = std::max(std::abs(m->actuator_forcerange[2 * a]),
                            std::abs(m->actuator_forcerange[2 * a + 1]));
@@ -227,9 +235,12 @@ std::shared_ptr<const Robot> Robot::FromModel(
     const std::filesystem::path& model, std::vector<std::string>* inferred,
     const std::vector<std::filesystem::path>& mesh_paths) {
   std::string text;
-  sim::ModelPtr m = sim::LoadModelFile(model, &text, inferred, mesh_paths, /*bare=*/true);
+  std::vector<std::string> notes;
+  sim::ModelPtr m = sim::LoadModelFile(model, &text, &notes, mesh_paths, /*bare=*/true);
+  if (inferred) inferred->insert(inferred->end(), notes.begin(), notes.end());
   sim::ServosFromMotors(m.get(), model.string(), inferred);
   sim::RobotParts parts = sim::InferRobot(m.get(), model.stem().string(), model.string(), inferred);
+  parts.model_notes = std::move(notes);
   return RobotLoader::Make(std::move(m), std::move(parts), model.string(), std::move(text));
 }
 

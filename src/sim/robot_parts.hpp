@@ -28,8 +28,9 @@ namespace sim {
 
 using RobotParts = RobotLoader::Parts;
 
-// The model's position servos, in actuator order, with their joints' ranges and torque limits;
-// standing = 0 clamped into the range. Any other actuator is passed over, or with
+// The model's position servos, in actuator order, with their joints' ranges, torque limits and
+// the speed limits the model carries (urdf.hpp's custom numerics); standing = 0 clamped into the
+// range. Any other actuator is passed over, or with
 // `refuse_others` (a bare model, whose actuators are all the robot has) refused: throws
 // std::invalid_argument, prefixed with `where`, naming the first and why. A robot folder's
 // robot.toml lists its servos, and its recorded runs were made with the others passed over.

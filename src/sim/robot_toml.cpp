@@ -265,6 +265,7 @@ class RobotReader : public TomlReader {
   // [servo]: stall torque and no-load speed, for all servos or per joint.
   void ReadServo(const toml::table& root) {
     double torque = 0, speed = 0;
+    bool speed_given = false;
     std::map<int, std::pair<double, double>> per_joint;  // joint index -> torque, speed
     std::map<int, std::string> torque_key;
     if (const toml::node* sn = root.get("servo")) {
@@ -273,6 +274,7 @@ class RobotReader : public TomlReader {
       CheckKeys(*t, "servo", {"torque_nm", "speed_dps", "joints", "from_motors"});
       torque = Number(*t, "servo", "torque_nm", 0);
       speed = Number(*t, "servo", "speed_dps", 0) * kDeg;
+      speed_given = t->get("speed_dps") != nullptr;
       if (torque < 0) Fail("[servo] 'torque_nm' must be > 0", t->get("torque_nm"));
       if (speed < 0) Fail("[servo] 'speed_dps' must be > 0", t->get("speed_dps"));
       if (const toml::node* jn = t->get("joints")) {
@@ -294,12 +296,13 @@ class RobotReader : public TomlReader {
     for (size_t i = 0; i < parts_.joints.size(); ++i) {
       ActuatedJoint& aj = parts_.joints[i];
       double t = torque, s = speed;
+      bool s_given = speed_given;
       std::string key = "[servo] torque_nm";
       if (auto it = per_joint.find(static_cast<int>(i)); it != per_joint.end()) {
         if (it->second.first >= 0) t = it->second.first, key = torque_key[static_cast<int>(i)];
-        if (it->second.second >= 0) s = it->second.second;
+        if (it->second.second >= 0) s = it->second.second, s_given = true;
       }
-      aj.speed = s;
+      if (s_given) aj.speed = s;  // else the model's own, if it has one (CollectJoints)
       const int a = aj.actuator_id;
       if (m_->actuator_forcelimited[a]) {
         if (t > 0 && std::abs(t - aj.torque) > 0.01 * aj.torque) {

@@ -98,6 +98,26 @@ std::map<std::string, double> Efforts(const XMLElement& robot, const std::string
   return out;
 }
 
+// Each joint's <limit velocity> (rad/s or m/s) where it is a positive number, by joint name.
+std::map<std::string, double> Velocities(const XMLElement& robot, const std::string& file) {
+  std::map<std::string, double> out;
+  for (const XMLElement* j = robot.FirstChildElement("joint"); j;
+       j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    const XMLElement* limit = j->FirstChildElement("limit");
+    if (!name || !*name || !limit || !limit->Attribute("velocity")) continue;
+    double v = 0;
+    if (limit->QueryDoubleAttribute("velocity", &v) != tinyxml2::XML_SUCCESS || !std::isfinite(v) ||
+        v < 0) {
+      throw std::invalid_argument(
+          fmt::format("{}:{}: joint '{}': <limit velocity=\"{}\"> must be a number >= 0", file,
+                      limit->GetLineNum(), name, limit->Attribute("velocity")));
+    }
+    if (v > 0) out[name] = v;
+  }
+  return out;
+}
+
 const char* LinkOf(const XMLElement& joint, const char* end) {
   const XMLElement* e = joint.FirstChildElement(end);
   return e ? e->Attribute("link") : nullptr;
@@ -391,6 +411,7 @@ std::string UrdfToMjcf(const std::filesystem::path& path, std::vector<std::strin
   }
   const std::map<std::string, double> efforts = Efforts(*robot, file);
   const std::vector<Mimic> mimics = Mimics(*robot, file);
+  const std::map<std::string, double> velocities = Velocities(*robot, file);
   std::vector<std::string> ignored;
   for (const char* name : {"transmission", "gazebo", "contact"}) {
     std::vector<XMLElement*> found;
@@ -449,6 +470,26 @@ std::string UrdfToMjcf(const std::filesystem::path& path, std::vector<std::strin
                       x.joint, x.master, Fmt(x.multiplier), Fmt(x.offset)));
     }
     root->InsertEndChild(equality);
+  }
+  // The velocity limits travel with the MJCF (a run records only its text), as MuJoCo's own
+  // user data: a custom numeric per servo.
+  int speeds = 0;
+  XMLElement* custom = mjcf.NewElement("custom");
+  for (const auto& [joint, v] : velocities) {
+    if (mj_name2id(m.get(), mjOBJ_JOINT, joint.c_str()) < 0) continue;
+    if (std::any_of(mimics.begin(), mimics.end(), [&](const Mimic& x) { return x.joint == joint; }))
+      continue;
+    XMLElement* numeric = custom->InsertNewChildElement("numeric");
+    numeric->SetAttribute("name", (kSpeedPrefix + joint).c_str());
+    numeric->SetAttribute("data", Fmt(v).c_str());
+    ++speeds;
+  }
+  if (speeds > 0) {
+    root->InsertEndChild(custom);
+    note(fmt::format("servo speeds from <limit velocity> for {} joints (targets move no faster)",
+                     speeds));
+  } else {
+    mjcf.DeleteNode(custom);
   }
   if (notes) notes->insert(notes->end(), said.begin(), said.end());
   MjcfPrinter printer;

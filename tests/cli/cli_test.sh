@@ -97,7 +97,7 @@ for key in success_rate median_time_s trials misclassified; do
   grep -q "\"$key\"" "$out/g1.json" || { echo "FAIL bench getup --json lacks $key"; fail=1; }
 done
 # Models nobody here wrote, as MuJoCo ships them (Debian's libmujoco-samples): a humanoid of 21
-# torque motors learns; an arm of tendons and muscles is refused, naming the actuator.
+# torque motors learns; an arm (held to the world by its shoulder, driven by tendons) is refused.
 samples=/usr/share/mujoco/model
 check learn-mujoco-humanoid 0 "$bin" learn --model "$samples/humanoid/humanoid.xml" --budget 60 \
   --workers 1 --set episode.duration=1 --no-db --out "$out/humanoid" --json
@@ -110,7 +110,7 @@ for text in "robot 'humanoid' from $samples/humanoid/humanoid.xml" "standing  fo
 done
 check learn-mujoco-arm 2 "$bin" learn --model "$samples/tendon_arm/arm26.xml" --budget 12 \
   --no-db --out "$out/arm"
-grep -qF "arm26.xml: actuator 'SF' drives tendon 'SF', not a joint; evogait drives joints with <position> servos only" \
+grep -qF "arm26.xml: body '#1' is held to the world by joint 'shoulder', not a free joint: evogait walks free-floating robots" \
   /tmp/evogait_cli_err.$$ || { echo "FAIL learn-mujoco-arm message"; cat /tmp/evogait_cli_err.$$; fail=1; }
 [ -e "$out/arm" ] && { echo "FAIL learn-mujoco-arm wrote $out/arm"; fail=1; }
 # robot init: the humanoid as a folder (its standing pose searched as learn searched it) learns
@@ -124,6 +124,43 @@ check robot-init-learn 0 "$bin" learn --robot "$out/hfolder" --budget 60 --worke
 field() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
 [ "$(field "$out/humanoid.json" best_fitness)" = "$(field /tmp/evogait_cli_out.$$ best_fitness)" ] ||
   { echo "FAIL robot-init-learn: the folder learns otherwise than the model"; fail=1; }
+# A URDF package elsewhere (numbered joints, fixed unnamed feet, a package:// STL found through
+# --mesh-path): the folder gets named feet and a copy of the mesh, and learns as the URDF does.
+python3 - "$out/pkgs" <<'PY'
+import os, struct, sys
+pkg = os.path.join(sys.argv[1], "dog")
+os.makedirs(os.path.join(pkg, "meshes")); os.makedirs(os.path.join(pkg, "urdf"))
+v = [(x, y, z) for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]
+faces = [(0,1,3),(0,3,2),(4,6,7),(4,7,5),(0,4,5),(0,5,1),(2,3,7),(2,7,6),(0,2,6),(0,6,4),(1,5,7),(1,7,3)]
+with open(os.path.join(pkg, "meshes", "body.stl"), "wb") as f:
+    f.write(b"\0" * 80 + struct.pack("<I", len(faces)))
+    for t in faces:
+        f.write(struct.pack("<3f", 0, 0, 0) + b"".join(struct.pack("<3f", *v[k]) for k in t) + b"\0\0")
+I = '<inertial><mass value="{}"/><inertia ixx="{}" iyy="{}" izz="{}" ixy="0" ixz="0" iyz="0"/></inertial>'
+links, joints, n = [], [], 0
+for leg, x, y in (("fl", .15, .08), ("fr", .15, -.08), ("rl", -.15, .08), ("rr", -.15, -.08)):
+    parent = "body"
+    for k, (part, xyz, axis) in enumerate((("hip", f"{x} {y} 0", "1 0 0"), ("thigh", "0 0 0", "0 1 0"), ("shin", "0 0 -0.15", "0 1 0"))):
+        links.append(f'<link name="{leg}_{part}">{I.format(0.15, 2e-4, 2e-4, 5e-5)}<collision><origin xyz="0 0 -0.075"/><geometry><cylinder length="0.15" radius="0.012"/></geometry></collision></link>')
+        joints.append(f'<joint name="{n}" type="revolute"><parent link="{parent}"/><child link="{leg}_{part}"/><origin xyz="{xyz}"/><axis xyz="{axis}"/><limit lower="-1.2" upper="1.2" effort="6" velocity="10"/></joint>')
+        parent, n = f"{leg}_{part}", n + 1
+    links.append(f'<link name="{leg}_toe"><inertial><mass value="0.02"/><inertia ixx="1e-6" iyy="1e-6" izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial><collision><geometry><sphere radius="0.018"/></geometry></collision><contact><lateral_friction value="1"/></contact></link>')
+    joints.append(f'<joint name="{leg}_toe_fixed" type="fixed"><parent link="{parent}"/><child link="{leg}_toe"/><origin xyz="0 0 -0.15"/></joint>')
+body = f'<link name="body">{I.format(3, 0.01, 0.03, 0.03)}<collision><geometry><mesh filename="package://dog/meshes/body.stl" scale="0.2 0.1 0.04"/></geometry></collision></link>'
+open(os.path.join(sys.argv[1], "dog.urdf"), "w").write('<robot name="dog">\n' + body + "\n" + "\n".join(links + joints) + "\n</robot>\n")
+PY
+check learn-urdf-package 0 "$bin" learn --model "$out/pkgs/dog.urdf" --mesh-path "$out/pkgs" --budget 20 \
+  --workers 1 --set episode.duration=1 --no-db --out "$out/dog" --json
+cp /tmp/evogait_cli_out.$$ "$out/dog.json"
+grep -qF "ignored 4 <contact>" /tmp/evogait_cli_err.$$ || { echo "FAIL learn-urdf-package: no notice of <contact>"; fail=1; }
+check robot-init-urdf 0 "$bin" robot init --model "$out/pkgs/dog.urdf" --mesh-path "$out/pkgs" -o "$out/dogfolder"
+[ -f "$out/dogfolder/meshes/body.stl" ] || { echo "FAIL robot-init-urdf: the mesh was not copied"; fail=1; }
+grep -qF 'geoms = ["fl_toe", "fr_toe", "rl_toe", "rr_toe"]' "$out/dogfolder/robot.toml" ||
+  { echo "FAIL robot-init-urdf: feet not named"; cat "$out/dogfolder/robot.toml"; fail=1; }
+check robot-init-urdf-learn 0 "$bin" learn --robot "$out/dogfolder" --budget 20 --workers 1 \
+  --set episode.duration=1 --no-db --out "$out/dogfolder-out" --json
+[ "$(field "$out/dog.json" best_fitness)" = "$(field /tmp/evogait_cli_out.$$ best_fitness)" ] ||
+  { echo "FAIL robot-init-urdf-learn: the folder learns otherwise than the URDF"; fail=1; }
 check robot-init-exists 2 "$bin" robot init --model "$samples/humanoid/humanoid.xml" -o "$out/hfolder"
 grep -qF "$out/hfolder: already exists; robot init writes a new folder" /tmp/evogait_cli_err.$$ ||
   { echo "FAIL robot-init-exists message"; fail=1; }

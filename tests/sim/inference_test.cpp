@@ -206,6 +206,25 @@ TEST(Inference, ActuatorsThatAreNotPositionServosAreRefusedByName) {
   EXPECT_EQ(refused("<velocity kv=\"2\""),
             "quad: actuator 'RL_calf_joint' is a <velocity> servo; evogait drives joints with "
             "<position> servos only");
+  EXPECT_EQ(refused("<intvelocity kp=\"2\" actrange=\"-1 1\""),
+            "quad: actuator 'RL_calf_joint' has integrator dynamics (intvelocity); evogait drives "
+            "joints with <position> servos only");
+  // A tendon over the knee, driven by a motor and by a muscle.
+  auto tendon = [&](const std::string& actuator) {
+    std::string xml = test::MenagerieQuadruped();
+    const std::string servo =
+        "<position class=\"quad\" name=\"RL_calf_joint\" joint=\"RL_calf_joint\"/>";
+    xml.replace(xml.find(servo), servo.size(), actuator);
+    xml.replace(xml.find("<actuator>"), 10,
+                "<tendon><fixed name=\"knee_tendon\"><joint joint=\"RL_calf_joint\" coef=\"1\"/>"
+                "</fixed></tendon><actuator>");
+    return test::ErrorOf<std::invalid_argument>([&] { Robot::FromModelString(xml, "quad"); });
+  };
+  EXPECT_EQ(tendon("<motor name=\"pull\" tendon=\"knee_tendon\" ctrlrange=\"-1 1\"/>"),
+            "quad: actuator 'pull' drives tendon 'knee_tendon', not a joint; evogait drives joints "
+            "with <position> servos only");
+  EXPECT_EQ(tendon("<muscle name=\"calf\" joint=\"RL_calf_joint\"/>"),
+            "quad: actuator 'calf' is a muscle; evogait drives joints with <position> servos only");
 }
 
 // The same quadruped with torque motors (gear 12, ctrl in [-1, 1]) instead of its servos: each

@@ -67,6 +67,7 @@ void ExpectSameRobot(const Robot& a, const Robot& b) {
     EXPECT_EQ(x.hi, y.hi) << x.name;
     EXPECT_EQ(x.standing, y.standing) << x.name;
     EXPECT_EQ(x.torque, y.torque) << x.name;
+    EXPECT_EQ(x.speed, y.speed) << x.name;
   }
   EXPECT_EQ(a.feet(), b.feet());
   ASSERT_EQ(a.legs().size(), b.legs().size());
@@ -177,6 +178,7 @@ TEST(RobotFolder, AUrdfPackageGetsNamedFeetAndItsMeshes) {
   const auto bare = Robot::FromModel(urdf);
   const auto loaded = WriteAndLoad(folder, s.dir / "numbered");
   EXPECT_EQ(loaded->model()->nmesh, 1);
+  EXPECT_EQ(loaded->joints()[0].speed, 8);  // the URDF's <limit velocity>
   ExpectSameRobot(*bare, *loaded);
 }
 

@@ -89,6 +89,9 @@ TEST(Urdf, MjcfIsMujocosWithTheAdditions) {
   <actuator>
     <position name="hip" joint="hip" kp="15" forcelimited="true" forcerange="-1.5 1.5" ctrllimited="true" ctrlrange="-1 1"/>
   </actuator>
+  <custom>
+    <numeric name="evogait_speed_hip" data="6"/>
+  </custom>
 </mujoco>
 )";
   EXPECT_EQ(robot->model_text(),
@@ -96,10 +99,13 @@ TEST(Urdf, MjcfIsMujocosWithTheAdditions) {
   EXPECT_EQ(notes[0], "added a floor plane (the URDF has none)");
   EXPECT_EQ(notes[1], "added a free joint to the root body");
   EXPECT_EQ(notes[2], "added 1 position servos (kp = 10 x URDF effort, force range = effort)");
+  EXPECT_EQ(notes[3], "servo speeds from <limit velocity> for 1 joints (targets move no faster)");
+  EXPECT_EQ(robot->joints()[0].speed, 6);
   // It loads again from that text alone, as a recorded --model run does.
   const auto again = Robot::FromModelString(robot->model_text(), "stick");
   EXPECT_EQ(again->model()->nq, robot->model()->nq);
   EXPECT_EQ(again->joints()[0].torque, 1.5);
+  EXPECT_EQ(again->joints()[0].speed, 6);
 }
 
 TEST(Urdf, JointsNamedByNumbersAndFixedFeet) {

@@ -192,6 +192,9 @@ class Robot {
   // Where the standing pose came from: "robot.toml", "keyframe 'NAME'", "qpos0", or what
   // WithStandingPose() was told.
   const std::string& standing_source() const { return parts_.standing_source; }
+  // What evogait added to or changed in a bare model before inferring (a floor, a free joint, a
+  // URDF's servos, a box for a missing mesh: "warning: ..."), one line each; empty otherwise.
+  const std::vector<std::string>& model_notes() const { return parts_.model_notes; }
   const FallLimits& fall() const { return parts_.fall; }
   const RobotDefaults& defaults() const { return parts_.defaults; }
   const GetupSettings& getup() const { return parts_.getup; }
@@ -219,6 +222,7 @@ class Robot {
     std::vector<MirrorPair> mirror;
     double standing_height = 0;
     std::string standing_source = "robot.toml";
+    std::vector<std::string> model_notes;
     FallLimits fall;
     RobotDefaults defaults;
     GetupSettings getup;
