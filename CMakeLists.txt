@@ -202,6 +202,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/sim/urdf_test.cpp
     tests/sim/robot_folder_test.cpp
     tests/sim/bare_mjcf_test.cpp
+    tests/sim/motors_test.cpp
     tests/sim/inference_test.cpp
     tests/sim/metrics_test.cpp
     tests/sim/imu_test.cpp

@@ -3,7 +3,8 @@
 # default `evogait learn --model FILE` (1,800 evaluations) on the Menagerie-style quadruped with
 # position servos and with torque motors (best_speed_mps >= 0.25, fell false, non_foot_contact
 # <= 0.05, under 300 s of wall time on 2 cores), and `evogait stand` on the quadruped without its
-# keyframe and on MuJoCo's humanoid (Debian's libmujoco-samples): under 20 s, standing.
+# keyframe and on MuJoCo's humanoid (Debian's libmujoco-samples): under 20 s, standing; then the
+# humanoid's found pose (as `robot init` writes it) held for 5 s (`stand --check`).
 # usage: bench/bare_models.sh EVOGAIT_BINARY [SEED=1]
 set -u
 bin="$1"
@@ -35,3 +36,11 @@ for model in "$work/nokey_quad.xml" "$humanoid"; do
 $(field "$work/stand.json" time_up_s) | $(field "$work/stand.json" max_tilt_deg) | \
 $(field "$work/stand.json" evaluations) | $(field "$work/stand.json" wall_s)"
 done
+
+echo
+echo "humanoid robot folder (robot init) | stands 5 s (true) | max_tilt_deg | torso_height_m"
+"$bin" robot init --model "$humanoid" --seed "$seed" -o "$work/humanoid" 2> /dev/null ||
+  { echo "FAIL robot init $humanoid"; exit 1; }
+"$bin" stand --robot "$work/humanoid" --check --hold 5 --json > "$work/check.json" 2> /dev/null
+echo "found pose, 5 s hold | $(field "$work/check.json" stands) | \
+$(field "$work/check.json" max_tilt_deg) | $(field "$work/check.json" torso_height_m)"

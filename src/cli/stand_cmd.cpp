@@ -22,7 +22,7 @@ void AddStand(CLI::App& app, int& status) {
     std::string out;
     StandSettings stand;
     uint64_t seed = 1;
-    bool json = false;
+    bool json = false, check = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -41,9 +41,13 @@ void AddStand(CLI::App& app, int& status) {
       ->capture_default_str();
   cmd->add_option("-o,--out", o->out, "Write the [standing] table to this file (else stdout)");
   cmd->add_flag("--json", o->json, "Print one JSON object on standard output instead");
+  cmd->add_flag("--check", o->check,
+                "Search nothing: hold the robot's own standing pose for --hold seconds and say "
+                "whether it stands (exit 0) or not (exit 1)");
   cmd->callback([o, &status] {
     const std::shared_ptr<const Robot> r = LoadChosenRobot(o->robot, "stand", "--robot");
-    const StandResult result = FindStandingPose(r, o->stand, o->seed);
+    const StandResult result =
+        o->check ? CheckStandingPose(r, o->stand.hold_s) : FindStandingPose(r, o->stand, o->seed);
     std::cerr << fmt::format(
         "stand: {} ({} s held, tilt {:.1f}°, non-foot contact {:.1f} %, torso {:.3f} m, score "
         "{:.3f}); {} evaluations in {:.1f} s ({})\n",

@@ -199,6 +199,28 @@ StandResult FindStandingPose(const std::shared_ptr<const Robot>& robot,
   return best;
 }
 
+StandResult CheckStandingPose(const std::shared_ptr<const Robot>& robot, double hold_s) {
+  if (!robot) throw std::invalid_argument("stand: no robot");
+  if (!(hold_s > 0))
+    throw std::invalid_argument(fmt::format("stand: hold_s must be > 0, got {}", hold_s));
+  const auto start = std::chrono::steady_clock::now();
+  Episode episode(robot);
+  StandResult r;
+  for (const ActuatedJoint& j : robot->joints()) r.pose.push_back(j.standing);
+  const Trial t = Evaluate(episode, r.pose, hold_s);
+  r.score = t.score;
+  r.stands = t.stands;
+  r.time_up = t.time_up;
+  r.torso_height = t.height;
+  r.max_tilt = t.tilt;
+  r.non_foot_contact = t.non_foot;
+  r.margin = Margin(*robot, r.pose);
+  r.evaluations = 1;
+  r.stop_reason = "check";
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
 nlohmann::json StandResult::ToJson(const Robot& robot) const {
   nlohmann::json angles = nlohmann::json::object();
   for (size_t i = 0; i < pose.size(); ++i) angles[robot.joints()[i].name] = pose[i];

@@ -4,12 +4,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
 #include "robot_parts.hpp"
 
 namespace evogait::sim {
+
+namespace {
+
+// The servo's proportional band: full torque at this error (rad, m for a slide). A pose held
+// open-loop against gravity needs stiff joints: a biped's ankles hold its weight m g h per
+// radian of lean only when kp exceeds it, and no balance controller helps them.
+constexpr double kFullTorqueError = 0.05;
+
+}  // namespace
 
 bool IsTorqueMotor(const mjModel* m, int a) {
   if (m->actuator_trntype[a] != mjTRN_JOINT) return false;
@@ -52,10 +60,7 @@ std::vector<MotorServo> ServosFromMotors(mjModel* m, const std::string& where,
       mj_forward(m, d);
     }
     const double inertia = d->qM[m->dof_Madr[dof]];
-    const bool hinge = m->jnt_type[j] == mjJNT_HINGE;
-    const double span = m->jnt_limited[j] ? m->jnt_range[2 * j + 1] - m->jnt_range[2 * j]
-                                          : (hinge ? 2 * std::numbers::pi : 1.0);
-    const double error = std::clamp(0.1 * span, 0.05, 0.35);
+    const double error = kFullTorqueError;
     const double h = m->opt.timestep;
     MotorServo servo;
     servo.actuator = name;
@@ -66,8 +71,7 @@ std::vector<MotorServo> ServosFromMotors(mjModel* m, const std::string& where,
     const auto it = given.find(servo.joint);
     servo.kp_given = it != given.end() && it->second.kp > 0;
     servo.kd_given = it != given.end() && it->second.kd > 0;
-    const double kp =
-        servo.kp_given ? it->second.kp : std::min(limit / error, inertia * (0.5 / h) * (0.5 / h));
+    const double kp = servo.kp_given ? it->second.kp : std::min(limit / error, inertia / (h * h));
     const double kd = servo.kd_given ? it->second.kd : 2 * std::sqrt(kp * inertia);
     servo.gains = {kp, kd};
 

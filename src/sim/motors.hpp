@@ -19,9 +19,8 @@ namespace evogait::sim {
 //
 // The gains (seed-independent, a function of the model alone):
 // - torque limit: the forcerange when force-limited, else the largest |ctrlrange| times |gear|;
-// - kp = limit / e, full torque at an error e of a tenth of the joint's range, within
-//   [0.05, 0.35] rad (an unlimited hinge counts 2 pi), at most I (0.5 / h)^2 so that the
-//   spring's period stays above 4 pi physics steps h (I: the joint's diagonal of the mass
+// - kp = limit / 0.05, full torque at 0.05 rad (m for a slide) of error, at most I / h^2 so that
+//   the spring's period stays above 2 pi physics steps h (I: the joint's diagonal of the mass
 //   matrix at qpos0, armature included: the inertia it moves with every other joint held);
 // - kd = 2 sqrt(kp I), critical damping of that inertia.
 // `given` (a robot folder's [servo.joints.NAME] kp, kd, by joint name) replaces either gain of a

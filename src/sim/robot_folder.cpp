@@ -348,8 +348,8 @@ class TomlWriter {
     out_ +=
         "\n# The model's torque motors, driven as position servos: torque = kp (target - q), "
         "within\n"
-        "# the motor's limit, and kd as joint damping. kp gives the full torque at a tenth of\n"
-        "# the joint's range (0.05 to 0.35 rad), kd damps the inertia below the joint\n"
+        "# the motor's limit, and kd as joint damping. kp gives the full torque at 0.05 rad\n"
+        "# of error (at most I / h^2, for a stable step), kd damps the inertia below the joint\n"
         "# critically (docs/robot-toml.md).\n[servo]\nfrom_motors = true\n";
     for (const sim::MotorServo& s : motors_) {
       out_ += fmt::format("[servo.joints.{}]\n", Key(s.joint));

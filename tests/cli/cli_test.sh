@@ -174,6 +174,8 @@ grep -q '^\[standing.pose_deg\]$' "$out/pose.toml" || { echo "FAIL stand-quad: n
 grep -q '^FR_calf_joint = ' "$out/pose.toml" || { echo "FAIL stand-quad: no FR_calf_joint"; fail=1; }
 check stand-quad-again 0 "$bin" stand --model "$quad" --budget 30 --seed 2 --workers 1
 cmp -s /tmp/evogait_cli_out.$$ "$out/pose.toml" || { echo "FAIL stand: not deterministic"; fail=1; }
+check stand-check 0 "$bin" stand --robot quadruped --check --hold 1 --json
+grep -q '"stands": true' /tmp/evogait_cli_out.$$ || { echo "FAIL stand-check: the quadruped does not stand"; fail=1; }
 check stand-nothing 2 "$bin" stand
 grep -qF "stand: give --robot or --model" /tmp/evogait_cli_err.$$ || { echo "FAIL stand-nothing message"; fail=1; }
 check stand-budget 2 "$bin" stand --model "$quad" --budget 0

@@ -244,11 +244,11 @@ TEST(Inference, TorqueMotorsBecomePositionServosThatHoldThePose) {
   EXPECT_EQ(m->actuator_gear[6 * a], 1.0);
   EXPECT_EQ(m->actuator_forcerange[2 * a + 1], 12.0);
   EXPECT_EQ(knee.torque, 12.0);
-  // Full torque at a tenth of the knee's 1.8 rad range, or the stability bound.
+  // Full torque at 0.05 rad of error, or the stability bound I / h^2.
   const double kp = m->actuator_gainprm[a * mjNGAIN];
   EXPECT_EQ(m->actuator_biasprm[a * mjNBIAS + 1], -kp);
-  EXPECT_LE(kp, 12.0 / 0.18 + 1e-9);
-  EXPECT_GT(kp, 10.0);
+  EXPECT_LE(kp, 12.0 / 0.05 + 1e-9);
+  EXPECT_GT(kp, 100.0);
   EXPECT_GT(m->dof_damping[knee.dof_adr], 0.5);  // the joint's own 0.5 plus the loop's kd
   EXPECT_TRUE(std::any_of(inferred.begin(), inferred.end(), [](const std::string& line) {
     return line.rfind(

@@ -142,7 +142,7 @@ TEST(RobotFolder, TorqueMotorsKeepTheirGainsAndTakeEditedOnes) {
   const fs::path model = s.Write("motor_quad.xml", xml);
   const RobotFolder folder = RobotFolderOf(model);
   EXPECT_NE(folder.robot_toml.find("[servo]\nfrom_motors = true\n[servo.joints.FR_hip_joint]\nkp "
-                                   "= 74.99999999999999 "),
+                                   "= 240.0 "),
             std::string::npos)
       << folder.robot_toml;
   const auto bare = Robot::FromModel(model);
@@ -150,7 +150,7 @@ TEST(RobotFolder, TorqueMotorsKeepTheirGainsAndTakeEditedOnes) {
   ExpectSameRobot(*bare, *loaded);
 
   RobotFolder edited = folder;
-  edited.robot_toml = ReplaceAll(folder.robot_toml, "kp = 74.99999999999999", "kp = 30.0");
+  edited.robot_toml = ReplaceAll(folder.robot_toml, "kp = 240.0", "kp = 30.0");
   const auto retuned = WriteAndLoad(edited, s.dir / "b");
   const int a = retuned->joints()[0].actuator_id;
   EXPECT_EQ(retuned->model()->actuator_gainprm[a * mjNGAIN], 30.0);

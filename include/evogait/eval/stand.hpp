@@ -50,6 +50,10 @@ double StandScore(const Robot& robot, const std::vector<double>& pose, double ho
 StandResult FindStandingPose(const std::shared_ptr<const Robot>& robot,
                              const StandSettings& settings, uint64_t seed);
 
+// The robot's own standing pose held for hold_s, measured as the search measures a pose (one
+// evaluation, stop_reason "check"): does the pose a robot folder or a keyframe gives stand?
+StandResult CheckStandingPose(const std::shared_ptr<const Robot>& robot, double hold_s);
+
 // The pose as robot.toml's [standing] table (torso_height_m and pose_deg; slide joints in m).
 std::string StandingToml(const Robot& robot, const StandResult& result);
 
