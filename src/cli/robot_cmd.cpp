@@ -304,6 +304,10 @@ void AddRobot(CLI::App& app, int& status) {
       "--no-stand", o->no_stand,
       "Do not search a standing pose: write the model's (qpos0) as learn --no-stand uses");
   init->callback([o, &status] {
+    if (o->workers < 0) {
+      throw std::invalid_argument(
+          fmt::format("robot init: --workers must be >= 0, got {}", o->workers));
+    }
     const int workers =
         o->workers > 0 ? o->workers
                        : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
