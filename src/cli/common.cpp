@@ -5,9 +5,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <csignal>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -156,7 +159,10 @@ LearnConfig ConfigOptions::Build() const {
     CheckBudget(given.budget, "--budget");
     config.budget = given.budget;
   }
-  if (Given("--time-limit")) config.time_limit = given.time_limit;
+  if (Given("--time-limit")) {
+    CheckTimeLimit(given.time_limit, "--time-limit");
+    config.time_limit = given.time_limit;
+  }
   if (Given("--workers")) config.workers = given.workers;
   if (Given("--seed")) config.seed = given.seed;
   for (const std::string& s : sets) config.Set(s);
@@ -291,6 +297,60 @@ bool IsRunFolder(const std::string& arg) {
         "'{}' is neither a run id (7, 3-8) nor an output folder of evogait learn", arg));
   }
   return false;
+}
+
+void CheckIntegerOptions(CLI::App& app) {
+  // Options that hold integers: their text must be one, in the range of what holds it; CLI11
+  // alone wraps "-1" into 2^64 - 1 and saturates what overflows.
+  static const char* const kSigned[] = {
+      "--budget",     "--workers", "--repeats",         "--runs",    "--rank", "--dim",
+      "--individual", "--trials",  "--max-generations", "--threads", "--fps"};
+  static const char* const kUnsigned[] = {"--seed", "--seeds"};
+  auto integer = [](bool is_unsigned) {
+    return CLI::Validator(
+        [is_unsigned](std::string& text) -> std::string {
+          const char* begin = text.data();
+          const char* end = text.data() + text.size();
+          std::from_chars_result r{};
+          if (is_unsigned) {
+            uint64_t v = 0;
+            r = text.empty() || text[0] == '-'
+                    ? std::from_chars_result{begin, std::errc::invalid_argument}
+                    : std::from_chars(begin, end, v);
+          } else {
+            int64_t v = 0;
+            r = std::from_chars(begin, end, v);
+          }
+          if (r.ec == std::errc::result_out_of_range) {
+            return fmt::format("must be an integer from {} to {}, got '{}'",
+                               is_unsigned ? std::string("0")
+                                           : std::to_string(std::numeric_limits<int64_t>::min()),
+                               is_unsigned ? std::to_string(std::numeric_limits<uint64_t>::max())
+                                           : std::to_string(std::numeric_limits<int64_t>::max()),
+                               text);
+          }
+          if (r.ec != std::errc() || r.ptr != end) {
+            return fmt::format("must be {}integer, got '{}'",
+                               is_unsigned ? "a non-negative " : "an ", text);
+          }
+          return "";
+        },
+        is_unsigned ? "UINT" : "INT");
+  };
+  std::vector<CLI::App*> todo = {&app};
+  while (!todo.empty()) {
+    CLI::App* cmd = todo.back();
+    todo.pop_back();
+    for (CLI::App* sub : cmd->get_subcommands({})) todo.push_back(sub);
+    for (CLI::Option* opt : cmd->get_options()) {
+      for (const char* name : kSigned) {
+        if (opt->check_name(name)) opt->check(integer(false));
+      }
+      for (const char* name : kUnsigned) {
+        if (opt->check_name(name)) opt->check(integer(true));
+      }
+    }
+  }
 }
 
 }  // namespace evogait::cli

@@ -24,6 +24,10 @@ std::string StatusText(const RunRecord& run);
 // --db FILE on a command (default evogait.db in the working folder).
 CLI::Option* AddDbOption(CLI::App& cmd, std::string& db);
 
+// Every integer option of `app` and its subcommands (--budget, --seed, --workers, ...) refuses
+// text that is not an integer in its range, naming the text given. Call after defining them all.
+void CheckIntegerOptions(CLI::App& app);
+
 // The options that make a run's configuration (learn and sweep): --robot, --model, --task,
 // --gait, --optimizer, --fitness, --budget, --time-limit, --workers, --seed, --set, --config.
 struct ConfigOptions {

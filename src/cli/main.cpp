@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "common.hpp"
 #include "evogait/core/version.hpp"
 
 namespace {
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
   evogait::cli::AddBenchThroughput(*bench, status);
   evogait::cli::AddBenchGetup(*bench, status);
 
+  evogait::cli::CheckIntegerOptions(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "evogait/eval/stand.hpp"
+#include "evogait/run/config.hpp"
 #include "evogait/sim/robot.hpp"
 #include "evogait/sim/robot_folder.hpp"
 
@@ -304,10 +305,7 @@ void AddRobot(CLI::App& app, int& status) {
       "--no-stand", o->no_stand,
       "Do not search a standing pose: write the model's (qpos0) as learn --no-stand uses");
   init->callback([o, &status] {
-    if (o->workers < 0) {
-      throw std::invalid_argument(
-          fmt::format("robot init: --workers must be >= 0, got {}", o->workers));
-    }
+    CheckWorkers(o->workers, "--workers");
     const int workers =
         o->workers > 0 ? o->workers
                        : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));

@@ -12,6 +12,7 @@
 #include "common.hpp"
 #include "evogait/core/files.hpp"
 #include "evogait/eval/stand.hpp"
+#include "evogait/run/config.hpp"
 #include "evogait/sim/robot.hpp"
 
 namespace evogait::cli {
@@ -45,6 +46,7 @@ void AddStand(CLI::App& app, int& status) {
                 "Search nothing: hold the robot's own standing pose for --hold seconds and say "
                 "whether it stands (exit 0) or not (exit 1)");
   cmd->callback([o, &status] {
+    if (o->stand.workers > MaxWorkers()) CheckWorkers(o->stand.workers, "--workers");
     const std::shared_ptr<const Robot> r = LoadChosenRobot(o->robot, "stand", "--robot");
     const StandResult result =
         o->check ? CheckStandingPose(r, o->stand.hold_s) : FindStandingPose(r, o->stand, o->seed);

@@ -74,8 +74,10 @@ void AddVideo(CLI::App& app, int& status) {
       v.height = 240;
     }
     if (!o->size.empty()) v = ParseVideoSize(o->size, v);
-    if (cmd->count("--seconds") && !(o->seconds > 0)) {
-      throw std::invalid_argument(fmt::format("--seconds must be > 0, got {}", o->seconds));
+    // A frame buffer per frame of the clip is held until it is encoded: an hour is the ceiling.
+    if (cmd->count("--seconds") && !(o->seconds > 0 && o->seconds <= 3600)) {
+      throw std::invalid_argument(
+          fmt::format("--seconds must be in (0, 3600] (an hour), got {}", o->seconds));
     }
     if (cmd->count("--fps") && !(o->fps > 0 && o->fps <= 240)) {
       throw std::invalid_argument(fmt::format("--fps must be in (0, 240], got {}", o->fps));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace evogait {
@@ -37,6 +38,12 @@ double SettingsReader::Real(const std::string& key, double fallback) {
 int64_t SettingsReader::Int(const std::string& key, int64_t fallback) {
   const nlohmann::json* v = Find(key);
   if (!v) return fallback;
+  // An unsigned past int64's range would wrap negative.
+  if (v->is_number_unsigned() &&
+      v->get<uint64_t>() > uint64_t(std::numeric_limits<int64_t>::max())) {
+    Fail(key, "must be an integer up to " + std::to_string(std::numeric_limits<int64_t>::max()) +
+                  ", got " + v->dump());
+  }
   if (v->is_number_integer()) return v->get<int64_t>();
   if (v->is_number_float()) {
     const double d = v->get<double>();

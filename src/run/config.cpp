@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace evogait {
 namespace {
@@ -65,9 +67,17 @@ void SetEpisode(EpisodeSettings& e, const std::string& key, const nlohmann::json
   } else {
     throw std::invalid_argument(
         fmt::format("{}: unknown key 'episode.{}'; valid: episode.control_dt, episode.duration, "
-                    "episode.settle, episode.stop_on_fall",
+                    "episode.max_duration, episode.settle, episode.stop_on_fall",
                     where, key));
   }
+}
+
+double MaxEpisode(const nlohmann::json& v, const std::string& where) {
+  if (!v.is_number() || !(v.get<double>() > 0) || !std::isfinite(v.get<double>())) {
+    throw std::invalid_argument(fmt::format(
+        "{}: episode.max_duration must be a number of seconds > 0, got {}", where, v.dump()));
+  }
+  return v.get<double>();
 }
 
 }  // namespace
@@ -76,9 +86,23 @@ void CheckBudget(int64_t budget, const std::string& what) {
   if (budget < 1) throw std::invalid_argument(fmt::format("{} must be >= 1, got {}", what, budget));
 }
 
+int MaxWorkers() { return 4 * static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
 void CheckWorkers(int64_t workers, const std::string& what) {
   if (workers < 0) {
     throw std::invalid_argument(fmt::format("{} must be >= 0, got {}", what, workers));
+  }
+  if (workers > MaxWorkers()) {
+    throw std::invalid_argument(
+        fmt::format("{} must be <= {} (4 per core; this machine has {}), got {}", what,
+                    MaxWorkers(), MaxWorkers() / 4, workers));
+  }
+}
+
+void CheckTimeLimit(double seconds, const std::string& what) {
+  if (!(seconds >= 0) || !std::isfinite(seconds)) {
+    throw std::invalid_argument(
+        fmt::format("{} must be a number of seconds >= 0 (0: none), got {}", what, seconds));
   }
 }
 
@@ -98,6 +122,8 @@ void LearnConfig::Set(const std::string& assignment) {
     gait_settings[name] = value;
   } else if (part == "fitness") {
     fitness_settings[name] = value;
+  } else if (part == "episode" && name == "max_duration") {
+    max_episode = MaxEpisode(value, "--set");
   } else if (part == "episode") {
     SetEpisode(episode, name, value, "--set");
     if (name == "duration") episode_duration_set = true;
@@ -135,6 +161,10 @@ void LearnConfig::LoadToml(const std::string& path) {
       fitness_settings.update(v);
     } else if (section == "episode") {
       for (auto e = v.begin(); e != v.end(); ++e) {
+        if (e.key() == "max_duration") {
+          max_episode = MaxEpisode(e.value(), path);
+          continue;
+        }
         SetEpisode(episode, e.key(), e.value(), path);
         if (e.key() == "duration") episode_duration_set = true;
         if (e.key() == "settle") episode_settle_set = true;
@@ -176,7 +206,7 @@ void LearnConfig::LoadToml(const std::string& path) {
         } else if (k == "seed") {
           seed = static_cast<uint64_t>(integer(0));
         } else if (k == "time_limit") {
-          if (!x.is_number() || x.get<double>() < 0) {
+          if (!x.is_number() || !(x.get<double>() >= 0) || !std::isfinite(x.get<double>())) {
             throw std::invalid_argument(
                 fmt::format("{}: learn.time_limit must be a number >= 0, got {}", path, x.dump()));
           }
@@ -226,6 +256,7 @@ nlohmann::json LearnConfig::ToJson() const {
   if (live.enabled) j["live"] = live;
   if (!standing_pose.empty()) j["standing_pose"] = standing_pose;
   if (!mesh_paths.empty()) j["mesh_paths"] = mesh_paths;
+  if (max_episode != kDefaultMaxEpisode) j["max_episode"] = max_episode;
   return j;
 }
 
@@ -261,6 +292,7 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
   if (j.contains("live")) c.live = j.at("live").get<LiveSettings>();
   c.standing_pose = j.value("standing_pose", std::vector<double>{});
   c.mesh_paths = j.value("mesh_paths", std::vector<std::string>{});
+  c.max_episode = j.value("max_episode", kDefaultMaxEpisode);
   return c;
 }
 

@@ -65,6 +65,31 @@ std::shared_ptr<const Robot> LoadRobot(const LearnConfig& config,
 
 // A bare model that stands in nothing but qpos0: the standing-pose search, its pose recorded
 // in the run's configuration. A model from which no pose stays up is refused before learning.
+// Episode times the simulation can run: durations under the ceiling, a control step no shorter
+// than the model's physics step and no longer than the episode.
+void CheckEpisode(const EpisodeSettings& e, double max_episode, const Robot& robot) {
+  for (const auto& [key, value] :
+       {std::pair{"duration", e.duration}, std::pair{"settle", e.settle}}) {
+    if (value > max_episode) {
+      throw std::invalid_argument(fmt::format(
+          "episode.{} = {} s is over episode.max_duration = {} s of simulated time; set "
+          "episode.max_duration to run longer episodes deliberately",
+          key, value, max_episode));
+    }
+  }
+  const double h = robot.timestep();
+  if (e.control_dt < h) {
+    throw std::invalid_argument(
+        fmt::format("episode.control_dt = {} s is shorter than the model's physics step ({} s)",
+                    e.control_dt, h));
+  }
+  if (e.control_dt > e.duration) {
+    throw std::invalid_argument(fmt::format(
+        "episode.control_dt = {} s is longer than the episode (episode.duration = {} s)",
+        e.control_dt, e.duration));
+  }
+}
+
 std::shared_ptr<const Robot> FindStanding(const std::shared_ptr<const Robot>& robot,
                                           const LearnConfig& config, ResolvedRun& run) {
   StandSettings settings;
@@ -172,6 +197,7 @@ ResolvedRun Resolve(const LearnConfig& given, std::shared_ptr<const Robot> robot
   s.task.fitness = MakeFitness(fitness, fitness_settings);
   s.task.episode = config.episode;
   if (!config.episode_duration_set && d.episode_s > 0) s.task.episode.duration = d.episode_s;
+  CheckEpisode(s.task.episode, config.max_episode, *robot);
   s.space = StartingSpace(*s.task.gait, *robot);
 
   const OptimizerTraits& traits = FindOptimizer(s.optimizer).traits;

@@ -161,12 +161,19 @@ void Robot::ModelDeleter::operator()(mjModel* m) const { mj_deleteModel(m); }
 
 Robot::~Robot() = default;
 
+double Robot::timestep() const { return model_->opt.timestep; }
+
 int Robot::JointIndex(const std::string& name) const {
   return sim::JointIndex(parts_.joints, name);
 }
 
 std::shared_ptr<const Robot> RobotLoader::Make(sim::ModelPtr model, Parts parts, std::string source,
                                                std::string model_text, std::string toml_text) {
+  if (!(model->opt.timestep > 0) || !std::isfinite(model->opt.timestep)) {
+    throw std::invalid_argument(
+        fmt::format("{}: <option timestep=\"{}\"> must be > 0 (every episode would last no time)",
+                    source, model->opt.timestep));
+  }
   std::unique_ptr<Robot> robot(new Robot());
   robot->model_.reset(model.release());
   robot->parts_ = std::move(parts);

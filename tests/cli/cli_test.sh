@@ -37,6 +37,36 @@ grep -q "cmaes: setting 'sigma0' must be > 0, got -1" /tmp/evogait_cli_err.$$ ||
 check learn-bad-out 2 "$bin" learn --out /nonexistent/dir/out
 [ -e "$out/a" ] && { echo "FAIL bad input left $out/a behind"; fail=1; }
 [ -e "$out/evogait.db" ] && { echo "FAIL bad input left a run database behind"; fail=1; }
+# Numbers that would run away are refused before any work, naming the text given (exit 2,
+# nothing written).
+while IFS='|' read -r args message; do
+  # shellcheck disable=SC2086
+  check "hostile:$args" 2 "$bin" learn $args --out "$out/a"
+  grep -qF -- "$message" /tmp/evogait_cli_err.$$ ||
+    { echo "FAIL hostile:$args: stderr lacks '$message'"; cat /tmp/evogait_cli_err.$$; fail=1; }
+done <<'CASES'
+--budget 99999999999999999999|--budget: must be an integer from -9223372036854775808 to 9223372036854775807, got '99999999999999999999'
+--budget 1e3|--budget: must be an integer, got '1e3'
+--seed -1|--seed: must be a non-negative integer, got '-1'
+--time-limit nan|--time-limit must be a number of seconds >= 0 (0: none), got nan
+--time-limit -1|--time-limit must be a number of seconds >= 0 (0: none), got -1
+--workers 10000|--workers must be <= 
+--set optimizer.lambda=9223372036854775808|cmaes: setting 'lambda' must be an integer up to 9223372036854775807, got 9223372036854775808
+--set episode.control_dt=1e-9|episode.control_dt = 1e-09 s is shorter than the model's physics step (0.002 s)
+--set episode.control_dt=100|episode.control_dt = 100 s is longer than the episode (episode.duration = 5 s)
+--set episode.duration=1e12|episode.duration = 1000000000000 s is over episode.max_duration = 3600 s of simulated time
+--set episode.max_duration=-1|--set: episode.max_duration must be a number of seconds > 0, got -1
+CASES
+check hostile-max-duration-raised 0 "$bin" learn --set episode.max_duration=7200 --set episode.duration=0.2 \
+  --budget 12 --workers 1 --no-db --out "$out/raised"
+rm -rf "$out/raised"
+sed 's|autolimits="true"/>|autolimits="true"/><option timestep="0"/>|' \
+  "$(dirname "$0")/../robots/models/menagerie_style_quadruped.xml" > "$out/ts0.xml"
+check hostile-timestep-0 2 "$bin" learn --model "$out/ts0.xml" --out "$out/a"
+grep -qF "ts0.xml: <option timestep=\"0\"> must be > 0" /tmp/evogait_cli_err.$$ ||
+  { echo "FAIL hostile-timestep-0 message"; cat /tmp/evogait_cli_err.$$; fail=1; }
+[ -e "$out/a" ] && { echo "FAIL hostile input left $out/a behind"; fail=1; }
+[ -e "$out/evogait.db" ] && { echo "FAIL hostile input left a run database behind"; fail=1; }
 # A tiny real run: one JSON object on stdout, the three files in --out.
 check learn-tiny 0 "$bin" learn --budget 12 --set episode.duration=0.5 --out "$out/run" --json
 for key in best_fitness best_speed_mps fell non_foot_contact evaluations wall_s stop_reason; do

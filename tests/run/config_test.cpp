@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -70,14 +71,24 @@ TEST(LearnConfigTest, JsonRoundTripKeepsEverySetting) {
   c.init_from = 4;
   c.reference_from = 5;
   c.reference_names = {"a", "b"};
+  c.Set("episode.max_duration=7200");
   nlohmann::json j = c.ToJson();
   j["resolved"] = {{"ignored", true}};
   EXPECT_EQ(LearnConfig::FromJson(j).ToJson(), c.ToJson());
+  EXPECT_EQ(LearnConfig::FromJson(j).max_episode, 7200);
+  EXPECT_FALSE(Tiny(3).ToJson().contains("max_episode"));  // the default is not recorded
 }
 
 TEST(LearnConfigTest, BudgetAndWorkersAreCheckedOneWay) {
   EXPECT_EQ(ErrorOf([] { CheckBudget(0, "--budget"); }), "--budget must be >= 1, got 0");
   EXPECT_EQ(ErrorOf([] { CheckWorkers(-1, "--workers"); }), "--workers must be >= 0, got -1");
+  EXPECT_NO_THROW(CheckWorkers(MaxWorkers(), "--workers"));
+  EXPECT_EQ(ErrorOf([] { CheckWorkers(MaxWorkers() + 1, "--workers"); }),
+            fmt::format("--workers must be <= {} (4 per core; this machine has {}), got {}",
+                        MaxWorkers(), MaxWorkers() / 4, MaxWorkers() + 1));
+  EXPECT_EQ(ErrorOf([] { CheckTimeLimit(std::nan(""), "--time-limit"); }),
+            "--time-limit must be a number of seconds >= 0 (0: none), got nan");
+  EXPECT_NO_THROW(CheckTimeLimit(0, "--time-limit"));
   EXPECT_EQ(LearnConfig().DefaultBudget(), LearnConfig::kDefaultBudget);
   LearnConfig live;
   live.live.enabled = true;

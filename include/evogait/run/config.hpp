@@ -30,6 +30,10 @@ struct LearnConfig {
   nlohmann::json gait_settings = nlohmann::json::object();
   nlohmann::json fitness_settings = nlohmann::json::object();
   EpisodeSettings episode;
+  // episode.max_duration: the longest episode.duration and episode.settle accepted, s of
+  // simulated time (an hour unless raised deliberately: a longer episode is more likely a typo).
+  static constexpr double kDefaultMaxEpisode = 3600;
+  double max_episode = kDefaultMaxEpisode;
   bool episode_duration_set = false;  // episode.duration given: the robot's default yields
   bool episode_settle_set = false;    // episode.settle given: the task's default yields
   // --init-from RUN: the genome (gait units) every optimizer starts from instead of the gait's
@@ -74,6 +78,11 @@ struct LearnConfig {
 // The checks of the numbers every command takes the same way: "--budget must be >= 1, got 0"
 // (`what` names the option or key).
 void CheckBudget(int64_t budget, const std::string& what);
+// Workers from 0 (one per core) to MaxWorkers(): each holds a simulation of its own, so a number
+// far past the cores only costs memory.
 void CheckWorkers(int64_t workers, const std::string& what);
+int MaxWorkers();  // 4 per core of this machine
+// A wall-time stop in seconds: a number >= 0 (0: none).
+void CheckTimeLimit(double seconds, const std::string& what);
 
 }  // namespace evogait

@@ -201,6 +201,7 @@ class Robot {
   // The robot.toml this robot came from ("robot.toml" for FromStrings, the model for FromModel).
   const std::string& source() const { return source_; }
   double total_mass() const { return total_mass_; }
+  double timestep() const;  // the model's physics step, s
   // The MJCF and robot.toml text as loaded (the run store keeps them).
   const std::string& model_text() const { return model_text_; }
   const std::string& toml_text() const { return toml_text_; }
