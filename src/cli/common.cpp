@@ -82,21 +82,27 @@ nlohmann::json RunRowJson(const RunRecord& r) {
 }
 
 CLI::Option* AddDbOption(CLI::App& cmd, std::string& db) {
-  return cmd.add_option("--db", db, "The run database (SQLite)")->capture_default_str();
+  return cmd.add_option("--db", db, "The run database (SQLite)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& v) { return v.empty() ? std::string("must name a file, got ''") : ""; },
+          "FILE"));
 }
 
 void AddConfigOptions(CLI::App& cmd, ConfigOptions& o, const std::string& budget_help) {
   o.cmd = &cmd;
   LearnConfig& c = o.given;
-  cmd.add_option("--robot", c.robot,
-                 "Built-in robot (" + Names(Robot::BuiltIn()) + ") or a path to a robot.toml")
-      ->capture_default_str();
+  CLI::Option* robot =
+      cmd.add_option("--robot", c.robot,
+                     "Built-in robot (" + Names(Robot::BuiltIn()) + ") or a path to a robot.toml")
+          ->capture_default_str();
   cmd.add_option("--task", c.task,
                  "What to learn: walk (a gait), getup-front, getup-back or getup-side (the "
                  "robot's get-up motion from lying that way, gait keyframes, fitness getup)")
       ->capture_default_str();
   cmd.add_option("--model", c.model,
-                 "An MJCF or URDF file with no robot.toml: torso, joints and feet are inferred");
+                 "An MJCF or URDF file with no robot.toml: torso, joints and feet are inferred")
+      ->excludes(robot);
   cmd.add_option("--mesh-path", c.mesh_paths,
                  "With a --model URDF: a folder to look for its meshes in (a ROS package, or a "
                  "folder of packages, as ROS_PACKAGE_PATH); repeatable");
@@ -146,6 +152,12 @@ std::shared_ptr<const Robot> LoadChosenRobot(const RobotChoice& choice, const st
 
 LearnConfig ConfigOptions::Build() const {
   LearnConfig config;
+  if (cmd->count("--config") > 0 && !std::filesystem::is_regular_file(config_file)) {
+    throw std::invalid_argument(
+        std::filesystem::exists(config_file)
+            ? fmt::format("--config: '{}' is not a settings file (a TOML file)", config_file)
+            : fmt::format("--config: no such file '{}'", config_file));
+  }
   if (!config_file.empty()) config.LoadToml(config_file);
   if (Given("--robot")) config.robot = given.robot;
   if (Given("--model")) config.model = given.model;

@@ -56,7 +56,12 @@ done <<'CASES'
 --set episode.control_dt=100|episode.control_dt = 100 s is longer than the episode (episode.duration = 5 s)
 --set episode.duration=1e12|episode.duration = 1000000000000 s is over episode.max_duration = 3600 s of simulated time
 --set episode.max_duration=-1|--set: episode.max_duration must be a number of seconds > 0, got -1
+--robot brat --model x.xml|--robot excludes --model
+--config /|--config: '/' is not a settings file (a TOML file)
+--config nothing.toml|--config: no such file 'nothing.toml'
 CASES
+check hostile-empty-db 2 "$bin" learn --db "" --out "$out/a"
+grep -qF -- "--db: must name a file, got ''" /tmp/evogait_cli_err.$$ || { echo "FAIL hostile-empty-db message"; fail=1; }
 check hostile-max-duration-raised 0 "$bin" learn --set episode.max_duration=7200 --set episode.duration=0.2 \
   --budget 12 --workers 1 --no-db --out "$out/raised"
 rm -rf "$out/raised"
