@@ -304,6 +304,17 @@ TEST(Urdf, MeshesInASubfolderOrAPackageAreFound) {
   EXPECT_EQ(robot->model()->nmesh, 2);
   EXPECT_EQ(robot->joints().size(), 1u);
 
+  // OBJ as well as STL (MuJoCo 2.2.2 reads both).
+  {
+    std::ofstream obj(pkg / "meshes" / "leg.obj");
+    obj << "v -1 -1 -1\nv -1 -1 1\nv -1 1 -1\nv -1 1 1\nv 1 -1 -1\nv 1 -1 1\nv 1 1 -1\nv 1 1 1\n"
+           "f 1 2 4 3\nf 5 7 8 6\nf 1 5 6 2\nf 3 4 8 7\nf 1 3 7 5\nf 2 6 8 4\n";
+  }
+  std::string with_obj = urdf;
+  with_obj.replace(with_obj.find("leg.stl\""), 8, "leg.obj\" scale=\"0.01 0.01 0.01\"");
+  std::ofstream(pkg / "urdf" / "obj.urdf") << with_obj;
+  EXPECT_EQ(Robot::FromModel(pkg / "urdf" / "obj.urdf")->model()->nmesh, 2);
+
   // A mesh that is not there gives way to a box, with a warning saying where it was looked for.
   std::string missing = urdf;
   missing.replace(missing.find("leg.stl"), 7, "arm.stl");
