@@ -78,42 +78,25 @@ class MjcfPrinter : public XMLPrinter {
   }
 };
 
-// Each joint's <limit effort> (N·m or N), by joint name.
-std::map<std::string, double> Efforts(const XMLElement& robot, const std::string& file) {
+// Each joint's <limit ATTRIBUTE> by joint name: effort (N·m or N), any finite number; velocity
+// (rad/s or m/s), a number >= 0, where it is positive (0: no limit).
+std::map<std::string, double> Limits(const XMLElement& robot, const std::string& file,
+                                     const char* attribute) {
+  const bool velocity = std::strcmp(attribute, "velocity") == 0;
   std::map<std::string, double> out;
   for (const XMLElement* j = robot.FirstChildElement("joint"); j;
        j = j->NextSiblingElement("joint")) {
     const char* name = j->Attribute("name");
     const XMLElement* limit = j->FirstChildElement("limit");
-    if (!name || !*name || !limit || !limit->Attribute("effort")) continue;
-    double effort = 0;
-    if (limit->QueryDoubleAttribute("effort", &effort) != tinyxml2::XML_SUCCESS ||
-        !std::isfinite(effort)) {
-      throw std::invalid_argument(
-          fmt::format("{}:{}: joint '{}': <limit effort=\"{}\"> must be a finite number", file,
-                      limit->GetLineNum(), name, limit->Attribute("effort")));
-    }
-    out[name] = effort;
-  }
-  return out;
-}
-
-// Each joint's <limit velocity> (rad/s or m/s) where it is a positive number, by joint name.
-std::map<std::string, double> Velocities(const XMLElement& robot, const std::string& file) {
-  std::map<std::string, double> out;
-  for (const XMLElement* j = robot.FirstChildElement("joint"); j;
-       j = j->NextSiblingElement("joint")) {
-    const char* name = j->Attribute("name");
-    const XMLElement* limit = j->FirstChildElement("limit");
-    if (!name || !*name || !limit || !limit->Attribute("velocity")) continue;
+    if (!name || !*name || !limit || !limit->Attribute(attribute)) continue;
     double v = 0;
-    if (limit->QueryDoubleAttribute("velocity", &v) != tinyxml2::XML_SUCCESS || !std::isfinite(v) ||
-        v < 0) {
-      throw std::invalid_argument(
-          fmt::format("{}:{}: joint '{}': <limit velocity=\"{}\"> must be a number >= 0", file,
-                      limit->GetLineNum(), name, limit->Attribute("velocity")));
+    if (limit->QueryDoubleAttribute(attribute, &v) != tinyxml2::XML_SUCCESS || !std::isfinite(v) ||
+        (velocity && v < 0)) {
+      throw std::invalid_argument(fmt::format(
+          "{}:{}: joint '{}': <limit {}=\"{}\"> must be {}", file, limit->GetLineNum(), name,
+          attribute, limit->Attribute(attribute), velocity ? "a number >= 0" : "a finite number"));
     }
-    if (v > 0) out[name] = v;
+    if (!velocity || v > 0) out[name] = v;
   }
   return out;
 }
@@ -222,6 +205,11 @@ struct Mimic {
   std::string joint, master;
   double multiplier = 1, offset = 0;
 };
+
+bool IsMimic(const std::vector<Mimic>& mimics, const std::string& joint) {
+  return std::any_of(mimics.begin(), mimics.end(),
+                     [&](const Mimic& x) { return x.joint == joint; });
+}
 
 std::vector<Mimic> Mimics(const XMLElement& robot, const std::string& file) {
   std::set<std::string> joints;
@@ -364,8 +352,7 @@ int AddServos(const mjModel* m, const std::map<std::string, double>& efforts,
     if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) continue;
     const char* name = mj_id2name(m, mjOBJ_JOINT, j);
     if (!name) continue;
-    if (std::any_of(mimics.begin(), mimics.end(), [&](const Mimic& x) { return x.joint == name; }))
-      continue;
+    if (IsMimic(mimics, name)) continue;
     const auto e = efforts.find(name);
     const double effort = e != efforts.end() && e->second > 0 ? e->second : 0.0;
     XMLElement* servo = actuator->InsertNewChildElement("position");
@@ -409,9 +396,9 @@ std::string UrdfToMjcf(const std::filesystem::path& path, std::vector<std::strin
       limit->DeleteAttribute("upper");
     }
   }
-  const std::map<std::string, double> efforts = Efforts(*robot, file);
+  const std::map<std::string, double> efforts = Limits(*robot, file, "effort");
   const std::vector<Mimic> mimics = Mimics(*robot, file);
-  const std::map<std::string, double> velocities = Velocities(*robot, file);
+  const std::map<std::string, double> velocities = Limits(*robot, file, "velocity");
   std::vector<std::string> ignored;
   for (const char* name : {"transmission", "gazebo", "contact"}) {
     std::vector<XMLElement*> found;
@@ -477,8 +464,7 @@ std::string UrdfToMjcf(const std::filesystem::path& path, std::vector<std::strin
   XMLElement* custom = mjcf.NewElement("custom");
   for (const auto& [joint, v] : velocities) {
     if (mj_name2id(m.get(), mjOBJ_JOINT, joint.c_str()) < 0) continue;
-    if (std::any_of(mimics.begin(), mimics.end(), [&](const Mimic& x) { return x.joint == joint; }))
-      continue;
+    if (IsMimic(mimics, joint)) continue;
     XMLElement* numeric = custom->InsertNewChildElement("numeric");
     numeric->SetAttribute("name", (kSpeedPrefix + joint).c_str());
     numeric->SetAttribute("data", Fmt(v).c_str());
