@@ -1,5 +1,10 @@
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -16,5 +21,26 @@ std::string ErrorOf(F&& f) {
   }
   return "no exception";
 }
+
+// A scratch folder of the running test's own (its name holds the test's, so concurrent suites do
+// not collide), removed at the end; Write() puts a file in it, making its folders.
+struct ScratchDir {
+  std::filesystem::path dir;
+  ScratchDir() {
+    dir = std::filesystem::temp_directory_path() /
+          ("evogait_test_" + std::to_string(reinterpret_cast<uintptr_t>(this)) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  ~ScratchDir() { std::filesystem::remove_all(dir); }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  std::filesystem::path Write(const std::string& name, const std::string& text) const {
+    std::filesystem::create_directories((dir / name).parent_path());
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return dir / name;
+  }
+};
 
 }  // namespace evogait::test

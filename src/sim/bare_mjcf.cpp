@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "robot_parts.hpp"
+
 namespace evogait::sim {
 
 namespace {
@@ -24,11 +26,6 @@ bool HasGround(const mjModel* m) {
     }
   }
   return false;
-}
-
-std::string Name(const mjModel* m, int type, int id) {
-  const char* n = mj_id2name(m, type, id);
-  return n ? n : fmt::format("#{}", id);
 }
 
 void Note(std::vector<std::string>* notes, const std::string& line) {
@@ -48,14 +45,14 @@ ModelPtr LoadBareMjcf(const std::filesystem::path& path, std::string* text,
   if (!has_free && m->nbody > 1 && m->body_jntnum[1] > 0) {
     std::vector<std::string> names;
     for (int j = m->body_jntadr[1]; j < m->body_jntadr[1] + m->body_jntnum[1]; ++j) {
-      names.push_back(Name(m.get(), mjOBJ_JOINT, j));
+      names.push_back(ObjectName(m.get(), mjOBJ_JOINT, j));
     }
     const std::string joints = fmt::format("'{}'", fmt::join(names, "', '"));
     throw std::invalid_argument(fmt::format(
         "{}: body '{}' is held to the world by {} {}, not a free joint: evogait walks "
         "free-floating robots, and one held by joints (a planar model, a mechanism) cannot be "
         "made one",
-        path.string(), Name(m.get(), mjOBJ_BODY, 1), names.size() > 1 ? "joints" : "joint",
+        path.string(), ObjectName(m.get(), mjOBJ_BODY, 1), names.size() > 1 ? "joints" : "joint",
         joints));
   }
   if (!add_floor && !add_free) return m;
@@ -73,7 +70,7 @@ ModelPtr LoadBareMjcf(const std::filesystem::path& path, std::string* text,
       throw std::invalid_argument(fmt::format(
           "{}: body '{}' is welded to the world and not in this file (an <include>?): give it a "
           "<freejoint/> so that it can walk",
-          path.string(), Name(m.get(), mjOBJ_BODY, 1)));
+          path.string(), ObjectName(m.get(), mjOBJ_BODY, 1)));
     }
     body->InsertFirstChild(doc.NewElement("freejoint"))->ToElement()->SetAttribute("name", "root");
     // The free joint's coordinates come first: keyframes get the body's own pose and no
@@ -91,7 +88,7 @@ ModelPtr LoadBareMjcf(const std::filesystem::path& path, std::string* text,
       }
     }
     Note(notes, fmt::format("added a free joint to body '{}' (it was welded to the world)",
-                            Name(m.get(), mjOBJ_BODY, 1)));
+                            ObjectName(m.get(), mjOBJ_BODY, 1)));
   }
   if (add_floor) {
     if (!world) world = doc.RootElement()->InsertNewChildElement("worldbody");

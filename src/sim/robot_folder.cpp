@@ -18,6 +18,7 @@
 #include <numbers>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include "inference.hpp"
 #include "model_files.hpp"
@@ -89,6 +90,9 @@ void Elements(XMLElement* e, std::vector<XMLElement*>* out) {
   }
 }
 
+// The name WithNames marks an unnamed element with while it asks MuJoCo for its id.
+constexpr std::string_view kMark = "evogait_mark_";
+
 // An unnamed part that robot.toml must name, and the name it gets.
 struct Naming {
   int type;  // mjOBJ_BODY, mjOBJ_GEOM or mjOBJ_SENSOR
@@ -124,7 +128,7 @@ std::string WithNames(const std::string& text, const std::vector<Naming>& naming
     const std::string tag = e->Name();
     if (e->Attribute("name")) continue;
     if (!((tag == "body" || tag == "geom") && InWorldbody(e)) && !IsSensor(e)) continue;
-    e->SetAttribute("name", fmt::format("evogait_mark_{}", marked.size()).c_str());
+    e->SetAttribute("name", fmt::format("{}{}", kMark, marked.size()).c_str());
     marked.push_back(e);
   }
   tinyxml2::XMLPrinter marked_text;
@@ -135,7 +139,7 @@ std::string WithNames(const std::string& text, const std::vector<Naming>& naming
   std::set<XMLElement*> keep;
   for (const Naming& n : namings) {
     const char* mark = mj_id2name(m.get(), n.type, n.id);
-    if (!mark || std::strncmp(mark, "evogait_mark_", 13) != 0) {
+    if (!mark || std::string_view(mark).substr(0, kMark.size()) != kMark) {
       throw std::invalid_argument(fmt::format(
           "{}: {} #{} has no name and is not in this file (an <include>?): name it in the model "
           "so that robot.toml can",
@@ -145,7 +149,7 @@ std::string WithNames(const std::string& text, const std::vector<Naming>& naming
                                  : "sensor",
           n.id));
     }
-    XMLElement* e = marked[std::stoul(mark + 13)];
+    XMLElement* e = marked[std::stoul(mark + kMark.size())];
     e->SetAttribute("name", n.name.c_str());
     keep.insert(e);
   }
@@ -248,10 +252,9 @@ class TomlWriter {
 
   void Torso() {
     out_ += "\n[torso]\n";
-    const bool free = Said("torso: body") &&
-                      std::any_of(inferred_.begin(), inferred_.end(), [](const std::string& s) {
-                        return s.find("free joint)") != std::string::npos;
-                      });
+    const int torso = r_.torso_body();
+    const bool free =
+        m_->body_jntnum[torso] > 0 && m_->jnt_type[m_->body_jntadr[torso]] == mjJNT_FREE;
     out_ += Line("body = " + Quoted(Name(mjOBJ_BODY, r_.torso_body())),
                  free ? "the body with the free joint" : "the first body (no free joint)");
     Sensor("accelerometer", mjSENS_ACCELEROMETER, r_.accelerometer_adr());

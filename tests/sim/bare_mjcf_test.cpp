@@ -20,21 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::ReplaceAll;
 
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    dir = fs::temp_directory_path() /
-          ("evogait_bare_mjcf_test_" + std::to_string(reinterpret_cast<uintptr_t>(this)) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-  fs::path Write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return dir / name;
-  }
-};
+using Scratch = test::ScratchDir;
 
 // A robot file of the Menagerie kind (go1.xml without its scene.xml) has no floor: it gets one,
 // and stands on it as the model with a floor does.

@@ -22,23 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::ReplaceAll;
 
-// A scratch folder of its own, removed at the end.
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    dir = fs::temp_directory_path() /
-          ("evogait_robot_folder_test_" + std::to_string(reinterpret_cast<uintptr_t>(this)) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-  fs::path Write(const std::string& name, const std::string& text) const {
-    fs::create_directories((dir / name).parent_path());
-    std::ofstream(dir / name, std::ios::binary) << text;
-    return dir / name;
-  }
-};
+using Scratch = test::ScratchDir;
 
 // Writes `folder` under `dir` as `robot init` does and loads it.
 std::shared_ptr<const Robot> WriteAndLoad(const RobotFolder& folder, const fs::path& dir) {
