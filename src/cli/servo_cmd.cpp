@@ -206,7 +206,8 @@ void AddServo(CLI::App& app, int& status) {
       "per sample (#<ch>P<us>...T<ms><cr>); pwm: pulse widths per channel per row (CSV, and "
       "the same table as a C header FILE.h); dynamixel2: Protocol 2.0 Sync Write packets of "
       "Goal Position (binary, and a hex dump FILE.hex); joints-csv: radians with time. A side "
-      "file FILE.json counts the clamped and speed-limited samples.");
+      "file FILE.json counts the clamped and speed-limited samples. Gait parameters outside "
+      "their safe regions (seed 003) are clamped into them first, and named.");
   AddGaitOptions(*cmd, o->gait,
                  "ssc32, pwm, dynamixel2 or joints-csv (default: the robot's [hardware] "
                  "protocol; joints-csv without one)");
@@ -252,6 +253,10 @@ void AddServo(CLI::App& app, int& status) {
         fmt::join(written, ", "), options.to, samples.rad.size(), 1 / samples.dt, samples.ramp_in,
         samples.cycles, samples.cycle, samples.period, samples.ramp_out, samples.clamped,
         samples.worst_excess, samples.speed_limited);
+    for (const ServoSamples::SafeClamp& c : samples.safe_clamped) {
+      std::cerr << fmt::format("{} = {:.6g} is outside its safe region: exported as {:.6g}\n",
+                               c.name, c.value, c.clamped);
+    }
     if (o->json) std::cout << e.report.dump(2) << "\n";
     status = 0;
   });

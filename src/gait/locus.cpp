@@ -354,9 +354,9 @@ class LocusGait : public Gait {
     p[kMaxSpeed] = box("max_forward_speed_mps", 0.02, 4 * rm, 2 * rm);
     // Seed 003's safe regions (section 2.3.3, its invalid parameters (1)-(3)): shoulders so
     // high the legs straighten and jump or so low they drag, steps so narrow the legs rub the
-    // body, and step rates and speeds beyond what the servos' torque follows. Only directed-ga
-    // uses them. The bounds are our estimates at the leg's scale; each contains the initial
-    // (standing) value, which is safe by definition.
+    // body, and step rates and speeds beyond what the servos' torque follows. directed-ga keeps
+    // its candidates inside them; `servo export` clamps into them. The bounds are our estimates at
+    // the leg's scale; each contains the initial (standing) value, which is safe by definition.
     auto safe = [](Parameter& q, double lo, double hi) {
       q.safe_lo = std::clamp(std::min(lo, q.init), q.lo, q.hi);
       q.safe_hi = std::clamp(std::max(hi, q.init), q.lo, q.hi);

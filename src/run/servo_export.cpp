@@ -72,8 +72,16 @@ ServoSamples GaitSamples(const ResolvedRun& run, const Genome& genome,
   if (!(options.ramp_s >= 0 && options.ramp_s <= 60)) {
     throw std::invalid_argument(fmt::format("--ramp must be in [0, 60] s, got {}", options.ramp_s));
   }
-  std::unique_ptr<GaitController> controller = run.setup.task.gait->Controller(robot, genome);
   ServoSamples out;
+  const SearchSpace& space = run.setup.space;
+  Genome safe = genome;
+  for (size_t i = 0; i < std::min(safe.size(), space.dim()); ++i) {
+    // Only the regions a gait declares: elsewhere the genome plays as it was evaluated.
+    if (!space[i].safe_lo && !space[i].safe_hi) continue;
+    safe[i] = std::clamp(genome[i], space.SafeLo(i), space.SafeHi(i));
+    if (safe[i] != genome[i]) out.safe_clamped.push_back({space[i].name, genome[i], safe[i]});
+  }
+  std::unique_ptr<GaitController> controller = run.setup.task.gait->Controller(robot, safe);
   out.period = controller->period() > 0 ? controller->period() : 1.0;
   // A whole number of samples per cycle, so that the last joins the first.
   const long n = std::lround(out.period * rate);
@@ -259,6 +267,11 @@ ServoExport EncodeServoExport(const Robot& robot, const ServoSamples& samples,
                 {"clamped_samples", samples.clamped},
                 {"worst_excess_rad", samples.worst_excess},
                 {"speed_limited_samples", samples.speed_limited}};
+  nlohmann::json safe = nlohmann::json::array();
+  for (const ServoSamples::SafeClamp& c : samples.safe_clamped) {
+    safe.push_back({{"parameter", c.name}, {"value", c.value}, {"exported", c.clamped}});
+  }
+  out.report["safe_clamped_parameters"] = safe;
   return out;
 }
 

@@ -154,6 +154,38 @@ TEST(ServoExportTest, Ssc32LinesAndDynamixelPacketsReadBackAsTheCommands) {
   }
 }
 
+// Seed 003's safe regions: a parameter outside its region is exported clamped into it and
+// named; the samples are the safe genome's, whatever the recorded one asked.
+TEST(ServoExportTest, ParametersOutsideTheirSafeRegionAreClampedIntoIt) {
+  const ResolvedRun run = RunOf("aibo");
+  const SearchSpace& space = run.setup.space;
+  size_t unsafe = space.dim();
+  for (size_t i = 0; i < space.dim() && unsafe == space.dim(); ++i) {
+    if (space[i].safe_hi && *space[i].safe_hi < space[i].hi) unsafe = i;
+  }
+  ASSERT_LT(unsafe, space.dim()) << "the aibo's gait declares no safe region below its bound";
+  Genome g = space.Initial();
+  g[unsafe] = space[unsafe].hi;
+  ServoExportOptions o;
+  o.to = "joints-csv";
+  o.ramp_s = 0;
+  const ServoSamples s = GaitSamples(run, g, o);
+  ASSERT_EQ(s.safe_clamped.size(), 1u);
+  EXPECT_EQ(s.safe_clamped[0].name, space[unsafe].name);
+  EXPECT_EQ(s.safe_clamped[0].value, space[unsafe].hi);
+  EXPECT_EQ(s.safe_clamped[0].clamped, space.SafeHi(unsafe));
+  Genome safe = g;
+  safe[unsafe] = space.SafeHi(unsafe);
+  const ServoSamples t = GaitSamples(run, safe, o);
+  EXPECT_TRUE(t.safe_clamped.empty());
+  EXPECT_EQ(s.rad, t.rad);
+  const ServoExport e = EncodeServoExport(run.robot(), s, o);
+  ASSERT_EQ(e.report["safe_clamped_parameters"].size(), 1u);
+  EXPECT_EQ(e.report["safe_clamped_parameters"][0]["parameter"], space[unsafe].name);
+  // Inside the region nothing moves.
+  EXPECT_TRUE(GaitSamples(run, space.Initial(), o).safe_clamped.empty());
+}
+
 TEST(ServoExportTest, AFormatTheRobotCannotTakeIsNamed) {
   const ResolvedRun darwin = RunOf("darwin");
   ServoExportOptions o;

@@ -37,11 +37,18 @@ struct ServoSamples {
   int64_t clamped = 0;        // angles moved into a joint range or a hard limit
   double worst_excess = 0;    // the largest such move, rad
   int64_t speed_limited = 0;  // angles held back to the servo's rated speed
+  // Gait parameters moved into their safe region (seed 003, 2.3.3) before sampling.
+  struct SafeClamp {
+    std::string name;
+    double value = 0, clamped = 0;  // the genome's value and the one exported
+  };
+  std::vector<SafeClamp> safe_clamped;
 };
 
-// The samples of `genome` on `run`'s robot and gait. Throws std::invalid_argument for a rate
-// outside (0, 1000] Hz, cycles outside [1, 10000], a ramp outside [0, 60] s, or a gait whose
-// cycle is shorter than two samples.
+// The samples of `genome` on `run`'s robot and gait, its parameters first clamped into the
+// search space's safe regions (seed 003: ranges outside which the joints wear). Throws
+// std::invalid_argument for a rate outside (0, 1000] Hz, cycles outside [1, 10000], a ramp outside
+// [0, 60] s, or a gait whose cycle is shorter than two samples.
 ServoSamples GaitSamples(const ResolvedRun& run, const Genome& genome,
                          const ServoExportOptions& options);
 
