@@ -35,6 +35,11 @@ nlohmann::json TomlToJson(const toml::table& table, const std::string& path) {
   }
 }
 
+const std::vector<std::string> kEpisodeKeys = {
+    "episode.control_dt",   "episode.duration",     "episode.latency",
+    "episode.max_duration", "episode.quantize",     "episode.ramp",
+    "episode.settle",       "episode.stop_on_fall", "episode.updates"};
+
 void SetEpisode(EpisodeSettings& e, const std::string& key, const nlohmann::json& v,
                 const std::string& where) {
   auto number = [&]() {
@@ -67,20 +72,28 @@ void SetEpisode(EpisodeSettings& e, const std::string& key, const nlohmann::json
       throw std::invalid_argument(
           fmt::format("{}: episode.ramp must be in [0, 60] s, got {}", where, e.ramp));
     }
-  } else if (key == "stop_on_fall") {
+  } else if (key == "stop_on_fall" || key == "quantize") {
     if (!v.is_boolean()) {
       throw std::invalid_argument(
-          fmt::format("{}: episode.stop_on_fall must be true or false, got {}", where, v.dump()));
+          fmt::format("{}: episode.{} must be true or false, got {}", where, key, v.dump()));
     }
-    e.stop_on_fall = v.get<bool>();
+    (key == "quantize" ? e.quantize : e.stop_on_fall) = v.get<bool>();
+  } else if (key == "latency") {
+    e.latency = number();
+    if (!(e.latency >= 0 && e.latency <= 1)) {
+      throw std::invalid_argument(
+          fmt::format("{}: episode.latency must be in [0, 1] s, got {}", where, e.latency));
+    }
+  } else if (key == "updates") {
+    if (!v.is_string() || (v != "parallel" && v != "sequential")) {
+      throw std::invalid_argument(fmt::format(
+          "{}: episode.updates must be \"parallel\" or \"sequential\", got {}", where, v.dump()));
+    }
+    e.sequential = v == "sequential";
   } else {
-    throw std::invalid_argument(
-        fmt::format("{}: unknown key 'episode.{}'; valid: episode.control_dt, episode.duration, "
-                    "episode.max_duration, episode.ramp, episode.settle, episode.stop_on_fall{}",
-                    where, key,
-                    DidYouMean("episode." + key,
-                               {"episode.control_dt", "episode.duration", "episode.max_duration",
-                                "episode.ramp", "episode.settle", "episode.stop_on_fall"})));
+    throw std::invalid_argument(fmt::format("{}: unknown key 'episode.{}'; valid: {}{}", where, key,
+                                            fmt::join(kEpisodeKeys, ", "),
+                                            DidYouMean("episode." + key, kEpisodeKeys)));
   }
 }
 
@@ -281,6 +294,9 @@ nlohmann::json LearnConfig::ToJson() const {
   if (max_episode != kDefaultMaxEpisode) j["max_episode"] = max_episode;
   // Recorded only when set, so that the records of runs without it stay as they were.
   if (episode.ramp > 0) j["episode"]["ramp"] = episode.ramp;
+  if (episode.quantize) j["episode"]["quantize"] = true;
+  if (episode.latency > 0) j["episode"]["latency"] = episode.latency;
+  if (episode.sequential) j["episode"]["updates"] = "sequential";
   return j;
 }
 
@@ -304,6 +320,9 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
   c.episode.settle = e.at("settle").get<double>();
   c.episode.stop_on_fall = e.at("stop_on_fall").get<bool>();
   c.episode.ramp = e.value("ramp", 0.0);
+  c.episode.quantize = e.value("quantize", false);
+  c.episode.latency = e.value("latency", 0.0);
+  c.episode.sequential = e.value("updates", std::string("parallel")) == "sequential";
   c.episode.start_lying =
       ParseFallDirection(e.value("start_lying", std::string("none")), "episode.start_lying");
   c.task = j.value("task", std::string("walk"));

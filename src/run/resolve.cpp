@@ -77,6 +77,7 @@ void CheckEpisode(const EpisodeSettings& e, double max_episode, const Robot& rob
           key, value, max_episode));
     }
   }
+  CheckEpisodeSettings(e, robot);
   const double h = robot.timestep();
   if (e.control_dt < h) {
     throw std::invalid_argument(

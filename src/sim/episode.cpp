@@ -9,13 +9,17 @@
 //   up_on_left torso axis points up (right: up_on_left mirrored) before it is put on the floor;
 //   the settle then lets it come to rest lying. push: added to the free joint's linear velocity
 //   at the start of the control step at push_time.
-// - Targets are clipped to the joint ranges and rate-limited to the servo speeds, then delayed
-//   by the randomized latency in whole control steps.
+// - Targets are clipped to the joint ranges, rate-limited to the servo speeds and (quantize)
+//   rounded to the servo's step, then delayed by the randomized latency in whole control steps
+//   plus the fixed latency and, for sequential updates, servo i's i/n of a control step, both
+//   at the physics step: the ring keeps as many control steps' commands as the longest delay
+//   spans, and every physics step sets each servo from the row its delay points at.
 // - unstable: NaN or |qvel| > 1e4 in the state, or a MuJoCo warning (bad qpos/qvel/qacc/ctrl,
 //   contact or constraint buffer full); the episode stops there with the reason.
 
 #include "evogait/sim/episode.hpp"
 
+#include <fmt/format.h>
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
@@ -112,6 +116,15 @@ bool Diverged(const mjModel* m, const mjData* d, double t, Metrics* out) {
   return false;
 }
 
+std::string QuantizeRefusal(const Robot& robot) {
+  return fmt::format(
+      "episode.quantize: robot '{}' has no servo command step ({}); it needs a robot.toml "
+      "[hardware] map with protocol ssc32, pwm or dynamixel2",
+      robot.name(),
+      robot.hardware().protocol.empty() ? "no [hardware] map"
+                                        : "[hardware] protocol " + robot.hardware().protocol);
+}
+
 }  // namespace
 
 struct Episode::Impl {
@@ -128,7 +141,8 @@ struct Episode::Impl {
   std::vector<int> servo_actuators;  // actuator ids of the robot's servos
 
   // Per-episode buffers, sized in the constructor (latency ring: on demand, outside the loop).
-  std::vector<double> q, qdot, accel, gyro, targets, commanded, ring, ramp_from;
+  std::vector<double> q, qdot, accel, gyro, targets, commanded, ring, ramp_from, initial;
+  std::vector<int64_t> update_offset;  // per servo: physics steps after the control step
   std::vector<uint8_t> contact;
   sim::MetricsAccumulator metrics;
   sim::TorsoImu imu;         // for a model without an accelerometer or a gyro
@@ -217,10 +231,10 @@ struct Episode::Impl {
     return non_foot;
   }
 
-  // Sends control step k's targets (the controller's, in `targets`): clipped to the joint
-  // ranges, rate-limited to the servo speeds, and through the latency ring of `ring_rows` rows
-  // (the row written ring_rows - 1 steps ago is applied).
-  void Command(int64_t k, int ring_rows, double cdt, const Robot& robot, mjData* d) {
+  // Control step k's targets (the controller's, in `targets`) as the servos are sent them:
+  // clipped to the joint ranges, rate-limited to the servo speeds and, with `quantize`, rounded
+  // to the servo's step inside its hard limits; kept as row k of the ring.
+  void Command(int64_t k, int ring_rows, double cdt, const Robot& robot, bool quantize) {
     const auto& joints = robot.joints();
     const size_t n = joints.size();
     double* row = ring.data() + static_cast<size_t>(k % ring_rows) * n;
@@ -233,12 +247,30 @@ struct Episode::Impl {
         const double step = j.speed * cdt;
         target = std::clamp(target, commanded[i] - step, commanded[i] + step);
       }
+      if (quantize) {
+        const HardwareMap& hw = robot.hardware();
+        const HardwareServo& servo = hw.servos[i];
+        const double unit = std::clamp(std::round(hw.Command(i, target)), servo.min, servo.max);
+        target = (unit - servo.zero) / (servo.direction * servo.per_rad);
+      }
       commanded[i] = target;
       row[i] = target;
     }
-    const double* applied = ring.data() + static_cast<size_t>((k + 1) % ring_rows) * n;
-    if (ring_rows == 1) applied = row;
-    for (size_t i = 0; i < n; ++i) d->ctrl[joints[i].actuator_id] = applied[i];
+  }
+
+  // What the servos hold over physics step g of the gait (g = 0 its first): servo i the row of
+  // the control step sent `delay` + update_offset[i] physics steps before (the start pose
+  // before the first). Without latency or sequential updates that is row g / substeps.
+  void Apply(int64_t g, int substeps, int64_t delay, int ring_rows, const Robot& robot,
+             mjData* d) const {
+    const auto& joints = robot.joints();
+    const size_t n = joints.size();
+    for (size_t i = 0; i < n; ++i) {
+      const int64_t sent = g - delay - update_offset[i];
+      const double v =
+          sent < 0 ? initial[i] : ring[static_cast<size_t>((sent / substeps) % ring_rows) * n + i];
+      d->ctrl[joints[i].actuator_id] = v;
+    }
   }
 };
 
@@ -272,6 +304,8 @@ Episode::Episode(std::shared_ptr<const Robot> robot) : robot_(std::move(robot)) 
   s.targets.resize(n);
   s.commanded.resize(n);
   s.ramp_from.resize(n);
+  s.initial.resize(n);
+  s.update_offset.resize(n);
   s.contact.resize(robot_->feet().size());
 }
 
@@ -283,15 +317,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   const Robot& robot = *robot_;
   const auto& joints = robot.joints();
   const size_t n = joints.size();
-  if (!(settings.duration >= 0) || !(settings.control_dt > 0) || !(settings.settle >= 0) ||
-      (settings.record && !(settings.record_dt > 0))) {
-    throw std::invalid_argument(
-        "episode: duration and settle must be >= 0, control_dt and record_dt > 0");
-  }
-  if (!settings.pose.empty() && settings.pose.size() != n) {
-    throw std::invalid_argument("episode: the pose has " + std::to_string(settings.pose.size()) +
-                                " angles, the robot " + std::to_string(n) + " actuated joints");
-  }
+  CheckEpisodeSettings(settings, robot);
   s.pose.clear();
   for (size_t i = 0; i < settings.pose.size(); ++i) {
     s.pose.push_back(std::clamp(settings.pose[i], joints[i].lo, joints[i].hi));
@@ -319,7 +345,17 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   const int substeps = std::max(1, static_cast<int>(std::lround(settings.control_dt / ts)));
   const double cdt = substeps * ts;
   const int64_t control_steps = static_cast<int64_t>(std::ceil(settings.duration / cdt - 1e-9));
-  const int ring_rows = latency_steps + 1;
+  // Each servo's delay in physics steps: the latency (randomized in whole control steps, the
+  // fixed one at the physics step) and, for sequential updates, its place in the sweep.
+  const int64_t delay = static_cast<int64_t>(latency_steps) * substeps +
+                        static_cast<int64_t>(std::lround(settings.latency / ts));
+  int64_t max_offset = 0;
+  for (size_t i = 0; i < n; ++i) {
+    s.update_offset[i] =
+        settings.sequential ? static_cast<int64_t>(i) * substeps / static_cast<int64_t>(n) : 0;
+    max_offset = std::max(max_offset, s.update_offset[i]);
+  }
+  const int ring_rows = static_cast<int>((delay + max_offset + substeps - 1) / substeps) + 1;
   s.ring.resize(static_cast<size_t>(ring_rows) * n);
 
   Metrics out;
@@ -349,10 +385,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
       d->ctrl[joints[i].actuator_id] = s.commanded[i];
     }
   }
-  for (int r = 0; r < ring_rows; ++r) {
-    std::copy(s.commanded.begin(), s.commanded.end(),
-              s.ring.begin() + static_cast<ptrdiff_t>(r * n));
-  }
+  std::copy(s.commanded.begin(), s.commanded.end(), s.initial.begin());
   mj_forward(m, d);
 
   const int64_t settle_steps =
@@ -407,13 +440,14 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
         s.targets[i] = s.ramp_from[i] + x * (s.targets[i] - s.ramp_from[i]);
       }
     }
-    s.Command(k, ring_rows, cdt, robot, d);
+    s.Command(k, ring_rows, cdt, robot, settings.quantize);
     if (pushing && k == push_step && s.free_vadr >= 0) {
       for (int i = 0; i < 3; ++i) d->qvel[s.free_vadr + i] += settings.push[i];
     }
 
     bool bad = false;
     for (int sub = 0; sub < substeps && !bad; ++sub) {
+      s.Apply(k * substeps + sub, substeps, delay, ring_rows, robot, d);
       mj_step(m, d);
       s.metrics.AddPhysicsStep(m, d);
       bad = Warned(d, t + (sub + 1) * ts, &out);
@@ -427,6 +461,26 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     trajectory->qpos.resize(frames);
   }
   return out;
+}
+
+void CheckEpisodeSettings(const EpisodeSettings& e, const Robot& robot) {
+  const size_t n = robot.joints().size();
+  if (!(e.duration >= 0) || !(e.control_dt > 0) || !(e.settle >= 0) ||
+      (e.record && !(e.record_dt > 0))) {
+    throw std::invalid_argument(
+        "episode: duration and settle must be >= 0, control_dt and record_dt > 0");
+  }
+  if (!(e.latency >= 0 && e.latency <= 1)) {
+    throw std::invalid_argument(
+        fmt::format("episode: latency must be in [0, 1] s, got {}", e.latency));
+  }
+  if (e.quantize && (robot.hardware().protocol.empty() || robot.hardware().protocol == "angles")) {
+    throw std::invalid_argument(QuantizeRefusal(robot));
+  }
+  if (!e.pose.empty() && e.pose.size() != n) {
+    throw std::invalid_argument("episode: the pose has " + std::to_string(e.pose.size()) +
+                                " angles, the robot " + std::to_string(n) + " actuated joints");
+  }
 }
 
 double RampShare(double t, double ramp) {

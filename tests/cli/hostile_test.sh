@@ -82,6 +82,8 @@ done <<'CASES'
 2|shorter than the model's physics step|learn --set episode.control_dt=1e-9 --db run.db --out new
 2|is longer than the episode|learn --set episode.control_dt=100 --db run.db --out new
 2|is over episode.max_duration = 3600 s|learn --set episode.duration=1e12 --db run.db --out new
+2|robot 'aibo' has no servo command step|learn --robot aibo --set episode.quantize=true --db run.db --out new
+2|episode.updates must be "parallel" or "sequential"|learn --set episode.updates=staggered --db run.db --out new
 2|--seconds must be in (0, 3600] (an hour), got 1000000000|video 1 --seconds 1e9 --db run.db -o new.mp4
 2|got '99999999999999999999'|learn --budget 99999999999999999999 --db run.db --out new
 2|--seed: must be a non-negative integer, got '-1'|learn --seed -1 --db run.db --out new

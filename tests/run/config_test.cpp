@@ -94,6 +94,33 @@ TEST(LearnConfigTest, JsonRoundTripKeepsEverySetting) {
             "--set: episode.ramp must be in [0, 60] s, got 61");
 }
 
+// The hardware's effects on the commands are recorded only when set, and read back.
+TEST(LearnConfigTest, HardwareEffectsRoundTripAndAreChecked) {
+  LearnConfig c = Tiny(3);
+  EXPECT_FALSE(c.ToJson()["episode"].contains("quantize"));
+  EXPECT_FALSE(c.ToJson()["episode"].contains("latency"));
+  EXPECT_FALSE(c.ToJson()["episode"].contains("updates"));
+  c.Set("episode.quantize=true");
+  c.Set("episode.latency=0.008");
+  c.Set("episode.updates=sequential");
+  const LearnConfig back = LearnConfig::FromJson(c.ToJson());
+  EXPECT_TRUE(back.episode.quantize);
+  EXPECT_EQ(back.episode.latency, 0.008);
+  EXPECT_TRUE(back.episode.sequential);
+  EXPECT_EQ(back.ToJson(), c.ToJson());
+  EXPECT_EQ(ErrorOf([&] { c.Set("episode.updates=serial"); }),
+            "--set: episode.updates must be \"parallel\" or \"sequential\", got \"serial\"");
+  EXPECT_EQ(ErrorOf([&] { c.Set("episode.latency=2"); }),
+            "--set: episode.latency must be in [0, 1] s, got 2");
+  EXPECT_EQ(ErrorOf([&] { c.Set("episode.quantize=1"); }),
+            "--set: episode.quantize must be true or false, got 1");
+  EXPECT_EQ(ErrorOf([&] { c.Set("episode.quantise=true"); }),
+            "--set: unknown key 'episode.quantise'; valid: episode.control_dt, episode.duration, "
+            "episode.latency, episode.max_duration, episode.quantize, episode.ramp, "
+            "episode.settle, episode.stop_on_fall, episode.updates; did you mean "
+            "'episode.quantize'?");
+}
+
 TEST(LearnConfigTest, BudgetAndWorkersAreCheckedOneWay) {
   EXPECT_EQ(ErrorOf([] { CheckBudget(0, "--budget"); }), "--budget must be >= 1, got 0");
   EXPECT_EQ(ErrorOf([] { CheckWorkers(-1, "--workers"); }), "--workers must be >= 0, got -1");

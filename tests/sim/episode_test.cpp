@@ -11,8 +11,10 @@
 #include <new>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "../alloc_counter.hpp"
+#include "../test_util.hpp"
 #include "test_models.hpp"
 
 namespace evogait {
@@ -376,6 +378,131 @@ TEST(Episode, ARampEasesTheGaitInFromTheStartPose) {
   EXPECT_GT(direct.seen_at_ramp_share - standing, 0.2);
   // By 0.3 s of a 1 s ramp the target has moved 0.4 * 0.21 rad.
   EXPECT_LT(eased.seen_at_ramp_share - standing, 0.1);
+}
+
+// The tiny robot with a [hardware] map: SSC-32 pulses, 1 us = 1/636.6 rad, servo 1 mounted
+// the other way round.
+std::shared_ptr<const Robot> TinyOnServos() {
+  std::string toml = test::kTinyToml;
+  toml += "\n[hardware]\nprotocol = \"ssc32\"\nbaud = 115200\nrate_hz = 50\n";
+  const char* joints[] = {"fl_hip", "fl_knee", "fr_hip", "fr_knee",
+                          "rl_hip", "rl_knee", "rr_hip", "rr_knee"};
+  for (int i = 0; i < 8; ++i) {
+    toml += "[hardware.servo." + std::string(joints[i]) + "]\nchannel = " + std::to_string(i) +
+            "\nzero = 1500\nper_rad = 636.6198\ndirection = " + (i == 1 ? "-1" : "1") +
+            "\nmin = 500\nmax = 2500\n";
+  }
+  return Robot::FromStrings(test::TinyMjcf(), toml);
+}
+
+// Sends every joint its standing angle plus 0.001 rad per control step so far: what a servo
+// holds at the end tells which step's command reached it.
+class Count : public GaitController {
+ public:
+  explicit Count(const Robot& r) : robot_(r) {}
+  void Targets(const SensorReadings& s, std::span<double> t) override {
+    const double k = std::round(s.time / 0.02);
+    for (size_t i = 0; i < t.size(); ++i) t[i] = robot_.joints()[i].standing + 0.001 * k;
+  }
+
+ private:
+  const Robot& robot_;
+};
+
+std::vector<double> FinalCtrl(Episode& episode, const EpisodeSettings& settings) {
+  Count count(episode.robot());
+  episode.Run(count, settings);
+  return episode.SaveState()["ctrl"].get<std::vector<double>>();
+}
+
+// episode.quantize: every command is a whole unit of the servo (1 us here), read back as an
+// angle through the map, mounted either way round.
+TEST(Episode, QuantizedCommandsAreWholeServoUnits) {
+  const auto robot = TinyOnServos();
+  EpisodeSettings settings;
+  settings.duration = 0.2;
+  settings.stop_on_fall = false;
+  Episode episode(robot);
+  const std::vector<double> plain = FinalCtrl(episode, settings);
+  settings.quantize = true;
+  const std::vector<double> quantized = FinalCtrl(episode, settings);
+  const HardwareMap& hw = robot->hardware();
+  for (size_t i = 0; i < robot->joints().size(); ++i) {
+    const int a = robot->joints()[i].actuator_id;
+    const double us = hw.Command(i, quantized[a]);
+    EXPECT_NEAR(us, std::round(us), 1e-9) << robot->joints()[i].name;
+    EXPECT_NEAR(quantized[a], plain[a], 0.5 / 636.6198 + 1e-12);
+    EXPECT_NE(quantized[a], plain[a]);
+  }
+  // A robot without a servo map cannot be quantized: named before anything runs.
+  EXPECT_EQ(test::ErrorOf([&] { CheckEpisodeSettings(settings, *Tiny()); }),
+            "episode.quantize: robot 'tiny' has no servo command step (no [hardware] map); it "
+            "needs a robot.toml [hardware] map with protocol ssc32, pwm or dynamixel2");
+  Episode bare(Tiny());
+  Hold hold;
+  EXPECT_THROW(bare.Run(hold, settings), std::invalid_argument);
+}
+
+// episode.latency delays every command, at the physics step: one and a half control steps late,
+// the last command has not arrived when the episode ends. A latency of one control step is the
+// randomized latency's whole step, bit for bit.
+TEST(Episode, LatencyDelaysCommandsAtThePhysicsStep) {
+  const auto robot = TinyOnServos();
+  const auto& joints = robot->joints();
+  EpisodeSettings settings;
+  settings.duration = 0.2;  // ten control steps: the last sent is step 9
+  settings.stop_on_fall = false;
+  Episode episode(robot);
+  const std::vector<double> now = FinalCtrl(episode, settings);
+  settings.latency = 0.03;
+  const std::vector<double> late = FinalCtrl(episode, settings);
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const int a = joints[i].actuator_id;
+    EXPECT_NEAR(now[a] - joints[i].standing, 0.009, 1e-12);
+    EXPECT_NEAR(late[a] - joints[i].standing, 0.008, 1e-12);
+  }
+
+  settings.duration = 1;
+  settings.latency = 0.02;
+  Trot a(*robot), b(*robot);
+  const Metrics fixed = episode.Run(a, settings);
+  settings.latency = 0;
+  Randomization r;
+  r.latency_lo = r.latency_hi = 0.02;
+  Rng rng(3);
+  ExpectSame(fixed, episode.Run(b, settings, r, &rng));
+  EXPECT_EQ(test::ErrorOf([&] {
+              settings.latency = -1;
+              CheckEpisodeSettings(settings, *robot);
+            }),
+            "episode: latency must be in [0, 1] s, got -1");
+}
+
+// episode.updates = sequential (seed 000, section 6): servo i of n takes its command i/n of a
+// control step after servo 0. With half a step of latency on top, the last command reaches the
+// first half of the sweep before the episode ends, the second half after.
+TEST(Episode, SequentialUpdatesReachTheServosOneAfterAnother) {
+  const auto robot = TinyOnServos();
+  const auto& joints = robot->joints();
+  EpisodeSettings settings;
+  settings.duration = 0.2;
+  settings.stop_on_fall = false;
+  settings.latency = 0.01;
+  settings.sequential = true;
+  Episode episode(robot);
+  const std::vector<double> ctrl = FinalCtrl(episode, settings);
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const int a = joints[i].actuator_id;
+    EXPECT_NEAR(ctrl[a] - joints[i].standing, i < joints.size() / 2 ? 0.009 : 0.008, 1e-12)
+        << joints[i].name;
+  }
+  // A trot feels it: the same gait, another walk.
+  settings.duration = 1;
+  settings.latency = 0;
+  Trot a(*robot), b(*robot);
+  const Metrics sequential = episode.Run(a, settings);
+  settings.sequential = false;
+  EXPECT_NE(sequential.torso_forward, episode.Run(b, settings).torso_forward);
 }
 
 TEST(Episode, InstabilityIsFlaggedNotACrash) {

@@ -49,10 +49,26 @@ struct EpisodeSettings {
   // the start-up ramp a real robot gets (`evogait servo export`), so that simulation and
   // hardware see the same start.
   double ramp = 0;
+  // What the servo hardware does to the commands, for gaits that must survive it (`evogait bench
+  // hardware`). The update rate is control_dt. quantize: every command rounded to the servo's
+  // step, one unit of robot.toml [hardware] (1 us of an SSC-32 or PWM pulse, one Dynamixel
+  // tick) and held inside its hard limits; the robot needs such a map. latency: s from a
+  // command to its servo taking it, at the physics step's resolution (beside the randomized
+  // latency). sequential: seed 000's sequential program (section 6, Table 5), servo i of n
+  // takes its command i/n of a control step after servo 0 (Robot::joints() order) instead of
+  // all at once.
+  bool quantize = false;
+  double latency = 0;
+  bool sequential = false;
   // The pose to place and settle the robot in instead of its standing pose: one angle per
   // actuated joint (Robot::joints() order), clamped into the ranges; empty: the robot's.
   std::vector<double> pose;
 };
+
+// Throws std::invalid_argument for settings an episode of `robot` cannot run: negative times,
+// a pose of the wrong size, a latency outside [0, 1] s, quantize without a servo map that has a
+// command step. Episode::Run checks them; a run's resolution checks them before any work.
+void CheckEpisodeSettings(const EpisodeSettings& settings, const Robot& robot);
 
 // The share of the way from the start pose into the gait at time t of a ramp of `ramp` s: a half
 // cosine from 0 to 1, so neither end jumps in speed; 1 from `ramp` on (and for no ramp).
