@@ -71,7 +71,8 @@ void AddServoPlay(CLI::App& servo, int& status) {
       "Stream a run's best (or --rank K) gait to the servo controller on a serial port, one row "
       "of `servo export` every 1/rate s on absolute deadlines (no drift): the ramp in, --cycles "
       "cycles, the ramp out. Ctrl-C (or SIGTERM) ramps from where the gait is back to the "
-      "standing pose before it exits (status 130). --dry-run prints each row's time and bytes "
+      "standing pose before it exits (status 130). dynamixel2 servos get their torque switched "
+      "on first (a Sync Write of Torque Enable). --dry-run prints each row's time and bytes "
       "instead, at once.");
   AddGaitOptions(*cmd, o->gait,
                  "ssc32 or dynamixel2 (default: the robot's [hardware] protocol; pwm robots "
@@ -102,6 +103,15 @@ void AddServoPlay(CLI::App& servo, int& status) {
                        : robot.hardware().baud > 0 ? robot.hardware().baud
                                                    : 115200;
       port = std::make_unique<SerialPort>(o->port, baud);
+    }
+    // Dynamixels move only with their torque on.
+    const std::vector<uint8_t> start = ServoStartBytes(robot, to);
+    if (!start.empty()) {
+      if (port) {
+        port->Write(start);
+      } else {
+        std::cout << fmt::format("start {:02X}\n", fmt::join(start, " "));
+      }
     }
     SignalGuard guard;
     const PlayStats stats = PlayServoRows(

@@ -2,13 +2,17 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
 #include <pty.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <mutex>
+#include <numbers>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -21,6 +25,9 @@ namespace evogait {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// s of silence after which a Dynamixel gives up on a packet's missing rest.
+constexpr double kPacketTimeout = 0.1;
 
 double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -44,27 +51,54 @@ class Emulated : public GaitController {
     from_.resize(n);
     to_.resize(n);
     for (size_t j = 0; j < n; ++j) from_[j] = to_[j] = robot.joints()[j].standing;
+    if (dynamixel_) {
+      for (size_t j = 0; j < n; ++j) {
+        servos_.emplace_back(static_cast<uint8_t>(hw_.servos[j].channel));
+        servos_[j].Set(dynamixel2::kGoalPosition, 4, Ticks(j, to_[j]));
+      }
+      goal_ = to_;
+      speed_.assign(n, 0.0);
+    }
     t0_ = Clock::now();
+    reader_ = std::thread([this] { Read(); });
   }
+  ~Emulated() override {
+    done_ = true;
+    reader_.join();
+  }
+  Emulated(const Emulated&) = delete;
+  Emulated& operator=(const Emulated&) = delete;
 
   void Targets(const SensorReadings& s, std::span<double> targets) override {
     // Lockstep: simulated time does not run ahead of the wall clock.
     std::this_thread::sleep_until(
         t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s.time)));
     if (stop_ && stop_()) throw EpisodeInterrupted();
-    char buf[4096];
-    for (;;) {
-      const ssize_t n = ::read(fd_, buf, sizeof buf);
-      if (n <= 0) break;
+    if (dynamixel_) {
+      for (size_t j = 0; j < servos_.size(); ++j)
+        servos_[j].Set(dynamixel2::kPresentPosition, 4, Ticks(j, s.q[j]));
+    }
+    std::vector<Chunk> chunks;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      chunks.swap(chunks_);
+    }
+    for (const Chunk& c : chunks) {
+      last_byte_ = s.time;
+      arrival_ = c.t;
       if (dynamixel_) {
-        Dynamixel({reinterpret_cast<const uint8_t*>(buf), static_cast<size_t>(n)});
+        Dynamixel({reinterpret_cast<const uint8_t*>(c.bytes.data()), c.bytes.size()});
       } else {
-        for (const ssc32::Command& c : ssc32_.Feed(std::string_view(buf, static_cast<size_t>(n)))) {
-          Ssc32(c, s.time);
-        }
+        for (const ssc32::Command& command : ssc32_.Feed(c.bytes)) Ssc32(command, s.time);
       }
     }
+    // Protocol 2.0 servos drop a packet whose rest does not follow within their timeout.
+    if (dynamixel_ && dxl_.pending() > 0 && s.time - last_byte_ > kPacketTimeout) {
+      dxl_.DropPending();
+    }
     report_.bad = ssc32_.bad_lines() + dxl_.crc_errors() + dxl_.bad_packets();
+    if (dynamixel_) Profile(s.time - last_step_);
+    last_step_ = s.time;
     const double x = Progress(s.time);
     for (size_t j = 0; j < targets.size(); ++j) targets[j] = from_[j] + x * (to_[j] - from_[j]);
   }
@@ -74,16 +108,34 @@ class Emulated : public GaitController {
   double Progress(double t) const {
     return move_s_ > 0 ? std::clamp((t - since_) / move_s_, 0.0, 1.0) : 1.0;
   }
+  // Timestamps what arrives on the line as it arrives, for the control steps to take: the
+  // arrival times are the line's, not the control step's.
+  void Read() {
+    pollfd p{fd_, POLLIN, 0};
+    char buf[4096];
+    while (!done_) {
+      if (::poll(&p, 1, 5) <= 0) continue;
+      const ssize_t n = ::read(fd_, buf, sizeof buf);
+      if (n <= 0) continue;
+      const double t = std::chrono::duration<double>(Clock::now() - t0_).count();
+      std::lock_guard<std::mutex> lock(mutex_);
+      chunks_.push_back({t, std::string(buf, static_cast<size_t>(n))});
+    }
+  }
   void Arrived() {
-    const double wall = std::chrono::duration<double>(Clock::now() - t0_).count();
-    if (report_.commands > 0) intervals_.push_back(1000 * (wall - last_));
-    last_ = wall;
+    if (report_.commands > 0) intervals_.push_back(1000 * (arrival_ - last_));
+    last_ = arrival_;
+    report_.arrivals_s.push_back(arrival_);
     ++report_.commands;
   }
   // The angle a command stands for, through the servo map backwards.
   double Angle(size_t j, double command) const {
     const HardwareServo& s = hw_.servos[j];
     return (std::clamp(command, s.min, s.max) - s.zero) / (s.direction * s.per_rad);
+  }
+  // An angle as the servo's position in ticks (a Present Position), within its limits.
+  uint32_t Ticks(size_t j, double rad) const {
+    return static_cast<uint32_t>(static_cast<int32_t>(std::lround(hw_.Command(j, rad))));
   }
   int JointOf(int channel) const {
     for (size_t j = 0; j < hw_.servos.size(); ++j) {
@@ -107,30 +159,62 @@ class Emulated : public GaitController {
     move_s_ = c.time_ms ? *c.time_ms / 1000.0 : 0;
     Arrived();
   }
+  // Dynamixel: every servo of the map keeps its control table and answers for itself; a goal
+  // written (Write or Sync Write) is followed through the servo's velocity profile.
   void Dynamixel(std::span<const uint8_t> bytes) {
     for (const dynamixel2::ParsedPacket& p : dxl_.Feed(bytes)) {
-      if (p.instruction == dynamixel2::kPing && p.id != dynamixel2::kBroadcastId &&
-          JointOf(p.id) >= 0) {
-        // As an MX-28 at firmware 2.0 answers: model number 30, firmware 41.
-        const std::vector<uint8_t> status =
-            dynamixel2::StatusPacket(p.id, 0, std::vector<uint8_t>{30, 0, 41});
-        if (::write(fd_, status.data(), status.size()) > 0) ++report_.answered;
-      } else if (p.instruction == dynamixel2::kSyncWrite) {
-        std::vector<std::pair<uint8_t, int32_t>> goals;
-        try {
-          goals = dynamixel2::GoalPositions(p);
-        } catch (const std::invalid_argument&) {
-          continue;  // another address: not emulated
+      // A Write or Sync Write whose bytes cover Goal Position is a command.
+      const std::vector<uint8_t>& a = p.params;
+      const bool goal =
+          (p.instruction == dynamixel2::kWrite || p.instruction == dynamixel2::kSyncWrite) &&
+          a.size() >= 4 && (a[0] | (a[1] << 8)) <= dynamixel2::kGoalPosition &&
+          (a[0] | (a[1] << 8)) +
+                  (p.instruction == dynamixel2::kWrite ? a.size() - 2 : (a[2] | (a[3] << 8))) >
+              dynamixel2::kGoalPosition;
+      bool moved = false;
+      for (size_t j = 0; j < servos_.size(); ++j) {
+        bool wrote = false;
+        const std::vector<uint8_t> status = servos_[j].Handle(p, &wrote);
+        if (!status.empty() && ::write(fd_, status.data(), status.size()) > 0) {
+          ++report_.answered;
         }
-        for (const auto& [id, position] : goals) {
-          const int j = JointOf(id);
-          if (j >= 0)
-            from_[static_cast<size_t>(j)] = to_[static_cast<size_t>(j)] =
-                Angle(static_cast<size_t>(j), position);
+        if (wrote && goal) {
+          goal_[j] = Angle(j, static_cast<int32_t>(servos_[j].Get(dynamixel2::kGoalPosition, 4)));
+          moved = true;
         }
-        move_s_ = 0;
-        Arrived();
       }
+      if (moved) Arrived();
+    }
+  }
+  // Each servo's set point one control step of `dt` on towards its goal: at once without a
+  // profile, else at most Profile Velocity and, with Profile Acceleration, a trapezoid that
+  // brakes to arrive at rest (the MX-28's velocity-based profile).
+  void Profile(double dt) {
+    constexpr double kRpm = 0.229 * 2 * std::numbers::pi / 60;       // rad/s per unit
+    constexpr double kRpm2 = 214.577 * 2 * std::numbers::pi / 3600;  // rad/s^2 per unit
+    for (size_t j = 0; j < servos_.size(); ++j) {
+      const double v_max = servos_[j].Get(dynamixel2::kProfileVelocity, 4) * kRpm;
+      const double a_max = servos_[j].Get(dynamixel2::kProfileAcceleration, 4) * kRpm2;
+      const double d = goal_[j] - to_[j];
+      if (!(v_max > 0) || dt == 0) {
+        to_[j] = goal_[j];
+        speed_[j] = 0;
+        continue;
+      }
+      double want = std::copysign(v_max, d);
+      if (a_max > 0) {
+        want = std::copysign(std::min(v_max, std::sqrt(2 * a_max * std::abs(d))), d);
+        want = std::clamp(want, speed_[j] - a_max * dt, speed_[j] + a_max * dt);
+      }
+      const double step = want * dt;
+      if (step * d >= 0 && std::abs(step) >= std::abs(d)) {
+        to_[j] = goal_[j];
+        speed_[j] = 0;
+      } else {
+        to_[j] += step;
+        speed_[j] = want;
+      }
+      from_[j] = to_[j];
     }
   }
 
@@ -147,10 +231,50 @@ class Emulated : public GaitController {
   ssc32::Parser ssc32_;
   dynamixel2::Parser dxl_;
   std::vector<double> from_, to_;
+  std::vector<dynamixel2::ServoTable> servos_;  // Dynamixel: one per joint of the map
+  std::vector<double> goal_, speed_;            // Dynamixel: each servo's goal and profile speed
   double since_ = 0, move_s_ = 0, last_ = 0;
+  double last_byte_ = 0;  // s, when the last byte arrived
+  double last_step_ = 0;  // s, the previous control step
+  double arrival_ = 0;    // s, when the bytes being parsed arrived
+  struct Chunk {
+    double t;  // s since t0_
+    std::string bytes;
+  };
+  std::mutex mutex_;
+  std::vector<Chunk> chunks_;  // read, not yet parsed
+  std::atomic<bool> done_{false};
+  std::thread reader_;
 };
 
 }  // namespace
+
+ScheduleLateness LatenessAgainstSchedule(const std::vector<double>& arrivals_s, double dt) {
+  ScheduleLateness out;
+  if (arrivals_s.empty() || !(dt > 0)) return out;
+  double start = arrivals_s[0];
+  for (size_t k = 0; k < arrivals_s.size(); ++k) {
+    start = std::min(start, arrivals_s[k] - static_cast<double>(k) * dt);
+  }
+  std::vector<double> late;
+  double st = 0, sl = 0, stt = 0, stl = 0;
+  for (size_t k = 0; k < arrivals_s.size(); ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const double l = 1000 * (arrivals_s[k] - t - start);
+    late.push_back(l);
+    st += t;
+    sl += l;
+    stt += t * t;
+    stl += t * l;
+  }
+  const double n = static_cast<double>(late.size());
+  const double var = stt - st * st / n;
+  if (var > 0) out.drift_ms_per_min = 60 * (stl - st * sl / n) / var;
+  out.max_ms = *std::max_element(late.begin(), late.end());
+  out.p50_ms = Percentile(late, 0.5);
+  out.p99_ms = Percentile(late, 0.99);
+  return out;
+}
 
 nlohmann::json EmulateReport::ToJson() const {
   return {{"commands", commands},
@@ -201,6 +325,7 @@ EmulateReport ServoEmulator::Run(double seconds, const std::function<bool()>& st
   settings.duration = seconds;
   settings.settle = 0;
   settings.stop_on_fall = false;
+  settings.control_dt = std::max(robot_->timestep(), 0.002);
   Emulated controller(*robot_, protocol_, master_, stop, report);
   Episode episode(robot_);
   Metrics m;

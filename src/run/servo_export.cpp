@@ -193,6 +193,16 @@ std::vector<uint8_t> EncodeServoRow(const Robot& robot, const std::string& to,
   return RowBytes(robot, to, rad, dt);
 }
 
+std::vector<uint8_t> ServoStartBytes(const Robot& robot, const std::string& to) {
+  CheckFormat(robot, to);
+  if (to != "dynamixel2") return {};
+  std::vector<std::pair<uint8_t, uint32_t>> on;
+  for (const HardwareServo& s : robot.hardware().servos) {
+    on.emplace_back(static_cast<uint8_t>(s.channel), 1);
+  }
+  return dynamixel2::SyncWrite(dynamixel2::kTorqueEnable, 1, on);
+}
+
 ServoExport EncodeServoExport(const Robot& robot, const ServoSamples& samples,
                               const ServoExportOptions& options) {
   CheckFormat(robot, options.to);

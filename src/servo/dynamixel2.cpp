@@ -63,13 +63,18 @@ std::vector<uint8_t> StatusPacket(uint8_t id, uint8_t error, std::span<const uin
   return Packet(id, kStatus, p);
 }
 
-std::vector<uint8_t> SyncWriteGoalPosition(const std::vector<std::pair<uint8_t, int32_t>>& goals) {
-  if (goals.empty()) throw std::invalid_argument("dynamixel2: a Sync Write needs a servo");
+std::vector<uint8_t> SyncWrite(uint16_t address, uint16_t size,
+                               const std::vector<std::pair<uint8_t, uint32_t>>& values) {
+  if (values.empty()) throw std::invalid_argument("dynamixel2: a Sync Write needs a servo");
+  if (size != 1 && size != 2 && size != 4) {
+    throw std::invalid_argument(
+        fmt::format("dynamixel2: a Sync Write writes 1, 2 or 4 bytes, got {}", size));
+  }
   std::vector<uint8_t> params;
-  PutLe(params, kGoalPosition, 2);
-  PutLe(params, 4, 2);
+  PutLe(params, address, 2);
+  PutLe(params, size, 2);
   std::vector<uint8_t> seen;
-  for (const auto& [id, position] : goals) {
+  for (const auto& [id, value] : values) {
     if (id > 0xFC) {
       throw std::invalid_argument(
           fmt::format("dynamixel2: a servo's ID must be in [0, 252], got {}", id));
@@ -79,9 +84,15 @@ std::vector<uint8_t> SyncWriteGoalPosition(const std::vector<std::pair<uint8_t, 
     }
     seen.push_back(id);
     params.push_back(id);
-    PutLe(params, static_cast<uint32_t>(position), 4);
+    PutLe(params, value, size);
   }
   return Packet(kBroadcastId, kSyncWrite, params);
+}
+
+std::vector<uint8_t> SyncWriteGoalPosition(const std::vector<std::pair<uint8_t, int32_t>>& goals) {
+  std::vector<std::pair<uint8_t, uint32_t>> values;
+  for (const auto& [id, position] : goals) values.emplace_back(id, static_cast<uint32_t>(position));
+  return SyncWrite(kGoalPosition, 4, values);
 }
 
 std::vector<ParsedPacket> Parser::Feed(std::span<const uint8_t> bytes) {
@@ -130,6 +141,86 @@ std::vector<ParsedPacket> Parser::Feed(std::span<const uint8_t> bytes) {
   }
   buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<ptrdiff_t>(at));
   return out;
+}
+
+void Parser::DropPending() {
+  if (buffer_.empty()) return;
+  buffer_.clear();
+  ++bad_packets_;
+}
+
+namespace {
+
+// The addresses a Write may change: the EEPROM's settings after the model information and the
+// ID (kept, so that the emulated bus stays the robot's), the RAM up to Goal Position; what
+// follows (Realtime Tick, Moving, Present ...) is measured.
+bool Writable(uint16_t address, size_t size) { return address >= 8 && address + size <= 120; }
+
+}  // namespace
+
+ServoTable::ServoTable(uint8_t id) : id_(id), table_(kTableSize, 0) {
+  Set(kModelNumber, 2, 30);
+  Set(kFirmwareVersion, 1, 41);
+  Set(7, 1, id);
+  Set(kTorqueEnable, 1, 1);
+}
+
+uint32_t ServoTable::Get(uint16_t address, int size) const {
+  uint32_t v = 0;
+  for (int i = 0; i < size; ++i) v |= static_cast<uint32_t>(table_.at(address + i)) << (8 * i);
+  return v;
+}
+
+void ServoTable::Set(uint16_t address, int size, uint32_t value) {
+  for (int i = 0; i < size; ++i) table_.at(address + i) = static_cast<uint8_t>(value >> (8 * i));
+}
+
+uint8_t ServoTable::Write(uint16_t address, std::span<const uint8_t> data) {
+  if (data.empty()) return kDataLengthError;
+  if (!Writable(address, data.size())) return kAccessError;
+  std::copy(data.begin(), data.end(), table_.begin() + address);
+  return 0;
+}
+
+std::vector<uint8_t> ServoTable::Handle(const ParsedPacket& p, bool* wrote) {
+  if (wrote) *wrote = false;
+  const std::vector<uint8_t>& a = p.params;
+  auto u16 = [&](size_t i) { return static_cast<uint16_t>(a[i] | (a[i + 1] << 8)); };
+  if (p.instruction == kSyncWrite) {
+    if (a.size() < 4) return {};
+    const uint16_t address = u16(0), size = u16(2);
+    if (size == 0) return {};
+    for (size_t i = 4; i + 1 + size <= a.size(); i += 1 + size) {
+      if (a[i] != id_) continue;
+      const bool ok = Write(address, std::span(a).subspan(i + 1, size)) == 0;
+      if (wrote) *wrote = ok;
+    }
+    return {};  // a Sync Write is never answered
+  }
+  if (p.id != id_ && p.id != kBroadcastId) return {};
+  std::vector<uint8_t> answer;
+  uint8_t error = 0;
+  if (p.instruction == kPing) {
+    answer = {static_cast<uint8_t>(Get(kModelNumber, 2)),
+              static_cast<uint8_t>(Get(kModelNumber, 2) >> 8),
+              static_cast<uint8_t>(Get(kFirmwareVersion, 1))};
+  } else if (p.instruction == kRead) {
+    if (a.size() != 4) {
+      error = kDataLengthError;
+    } else if (u16(0) + u16(2) > kTableSize || u16(2) == 0) {
+      error = kAccessError;
+    } else {
+      answer.assign(table_.begin() + u16(0), table_.begin() + u16(0) + u16(2));
+    }
+  } else if (p.instruction == kWrite) {
+    error = a.size() < 3 ? kDataLengthError : Write(u16(0), std::span(a).subspan(2));
+    if (wrote) *wrote = error == 0;
+  } else {
+    error = kInstructionError;
+  }
+  // A broadcast is answered only by pings (each servo in turn); here a servo answers for itself.
+  if (p.id == kBroadcastId && p.instruction != kPing) return {};
+  return StatusPacket(id_, error, answer);
 }
 
 std::vector<std::pair<uint8_t, int32_t>> GoalPositions(const ParsedPacket& packet) {

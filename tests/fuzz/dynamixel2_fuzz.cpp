@@ -1,5 +1,6 @@
 // The Dynamixel Protocol 2.0 parser over any bytes, in any pieces: every packet it returns has
-// a good CRC, and written again with Packet() it is the same packet.
+// a good CRC, and written again with Packet() it is the same packet; a servo's control table
+// takes every such packet, and whatever it answers is one whole status packet of its own ID.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -16,7 +17,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (size_t i = 0; i < size; i += 5)
     again += pieces.Feed(bytes.subspan(i, std::min<size_t>(5, size - i))).size();
   if (again != got.size()) std::abort();
+  ServoTable servo(1);
   for (const ParsedPacket& p : got) {
+    const std::vector<uint8_t> answer = servo.Handle(p);
+    if (!answer.empty()) {
+      Parser status;
+      const std::vector<ParsedPacket> a = status.Feed(answer);
+      if (a.size() != 1 || a[0].id != 1 || a[0].instruction != kStatus) std::abort();
+    }
     if (p.id > kBroadcastId) continue;  // 0xFF: no packet of ours, but a parser reads it
     Parser reread;
     const std::vector<ParsedPacket> back = reread.Feed(Packet(p.id, p.instruction, p.params));

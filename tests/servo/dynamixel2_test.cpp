@@ -97,6 +97,69 @@ TEST(Dynamixel2Test, APacketsLastBytesNeverStartAnother) {
   EXPECT_EQ(Parser().Feed(whole).size(), 1u);
 }
 
+// The ROBOTIS e-Manual's Protocol 2.0 examples for ID 1: Read of Present Position (132, 4
+// bytes) = 166 and Write of 512 to Goal Position (116, 4 bytes), the instruction packets and
+// the status packets the servo answers with, byte for byte.
+TEST(Dynamixel2Test, AServoAnswersReadAndWriteAsTheManualShows) {
+  const Bytes read = Packet(1, kRead, Bytes{0x84, 0x00, 0x04, 0x00});
+  EXPECT_EQ(read, (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x02, 0x84, 0x00, 0x04, 0x00,
+                         0x1D, 0x15}));
+  ServoTable servo(1);
+  servo.Set(kPresentPosition, 4, 166);
+  const std::vector<ParsedPacket> in = Parser().Feed(read);
+  ASSERT_EQ(in.size(), 1u);
+  EXPECT_EQ(servo.Handle(in[0]), (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x08, 0x00, 0x55, 0x00, 0xA6,
+                                        0x00, 0x00, 0x00, 0x8C, 0xC0}));
+
+  const Bytes write = Packet(1, kWrite, Bytes{0x74, 0x00, 0x00, 0x02, 0x00, 0x00});
+  EXPECT_EQ(write, (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x09, 0x00, 0x03, 0x74, 0x00, 0x00, 0x02,
+                          0x00, 0x00, 0xCA, 0x89}));
+  bool wrote = false;
+  EXPECT_EQ(servo.Handle(Parser().Feed(write).at(0), &wrote),
+            (Bytes{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x04, 0x00, 0x55, 0x00, 0xA1, 0x0C}));
+  EXPECT_TRUE(wrote);
+  EXPECT_EQ(servo.Get(kGoalPosition, 4), 512u);
+  // The manual's ping answer layout (model number, firmware), here as an MX-28 at 2.0.
+  EXPECT_EQ(servo.Handle(ParsedPacket{1, kPing, {}}), StatusPacket(1, 0, Bytes{30, 0, 41}));
+}
+
+// Another servo's packets are not answered; a Sync Write is applied to the servos it names and
+// never answered; a read past the table, a write to a measured address and an unknown
+// instruction are answered with the protocol's error.
+TEST(Dynamixel2Test, AServoAnswersOnlyForItselfWithTheProtocolsErrors) {
+  ServoTable servo(3);
+  EXPECT_TRUE(servo.Handle(ParsedPacket{4, kPing, {}}).empty());
+  bool wrote = false;
+  const Bytes sync = SyncWrite(kProfileVelocity, 4, {{2, 10}, {3, 77}});
+  EXPECT_TRUE(servo.Handle(Parser().Feed(sync).at(0), &wrote).empty());
+  EXPECT_TRUE(wrote);
+  EXPECT_EQ(servo.Get(kProfileVelocity, 4), 77u);
+  EXPECT_EQ(servo.Handle(ParsedPacket{3, kRead, {140, 0, 10, 0}}),
+            StatusPacket(3, kAccessError, Bytes{}));
+  EXPECT_EQ(servo.Handle(ParsedPacket{3, kWrite, {132, 0, 1, 0, 0, 0}}, &wrote),
+            StatusPacket(3, kAccessError, Bytes{}));
+  EXPECT_FALSE(wrote);
+  EXPECT_EQ(servo.Handle(ParsedPacket{3, kRead, {132, 0}}),
+            StatusPacket(3, kDataLengthError, Bytes{}));
+  EXPECT_EQ(servo.Handle(ParsedPacket{3, 0x42, {}}), StatusPacket(3, kInstructionError, Bytes{}));
+  // A broadcast write changes every servo and is answered by none.
+  EXPECT_TRUE(servo.Handle(ParsedPacket{kBroadcastId, kWrite, {64, 0, 0}}).empty());
+  EXPECT_EQ(servo.Get(kTorqueEnable, 1), 0u);
+}
+
+// The rest of a packet that never comes is given up (the servo's packet timeout), counted, and
+// the next packet is read.
+TEST(Dynamixel2Test, APendingPacketCanBeDropped) {
+  Parser parser;
+  const Bytes ping = Packet(1, kPing, {});
+  EXPECT_TRUE(parser.Feed(std::span(ping).first(6)).empty());
+  EXPECT_EQ(parser.pending(), 6u);
+  parser.DropPending();
+  EXPECT_EQ(parser.pending(), 0u);
+  EXPECT_EQ(parser.bad_packets(), 1);
+  EXPECT_EQ(parser.Feed(ping).size(), 1u);
+}
+
 TEST(Dynamixel2Test, BadArgumentsAreNamed) {
   EXPECT_EQ(test::ErrorOf([] { SyncWriteGoalPosition({}); }),
             "dynamixel2: a Sync Write needs a servo");

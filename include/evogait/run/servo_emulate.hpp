@@ -9,6 +9,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "evogait/sim/robot.hpp"
 
@@ -22,10 +23,20 @@ struct EmulateReport {
   double distance_m = 0;  // the torso's forward displacement
   double speed_mps = 0;
   bool fell = false;
-  double p50_interval_ms = 0;  // between command arrivals
-  double p99_jitter_ms = 0;    // |interval - median interval|, 99th percentile
+  double p50_interval_ms = 0;      // between command arrivals
+  double p99_jitter_ms = 0;        // |interval - median interval|, 99th percentile
+  std::vector<double> arrivals_s;  // when each command's last byte reached the line (not in JSON)
   nlohmann::json ToJson() const;
 };
+
+// How late commands arrived against the schedule of one every `dt` s that the player keeps
+// (absolute deadlines), its start the earliest the arrivals allow: each arrival's lateness is
+// a_k - k dt - min_j (a_j - j dt). A player that drifts shows as lateness growing with k.
+struct ScheduleLateness {
+  double p50_ms = 0, p99_ms = 0, max_ms = 0;
+  double drift_ms_per_min = 0;  // the slope of a line fitted to lateness over time
+};
+ScheduleLateness LatenessAgainstSchedule(const std::vector<double>& arrivals_s, double dt);
 
 class ServoEmulator {
  public:
@@ -41,8 +52,9 @@ class ServoEmulator {
   const std::string& port() const { return port_; }
 
   // Simulates `seconds` in lockstep with the wall clock from the standing pose, applying each
-  // command when it arrives (SSC-32: moving to it over its T time; Dynamixel: at once),
-  // then reports. `stop` (polled every control step) ends it early.
+  // command at the first control step (every 2 ms, or the model's physics step when longer)
+  // after it arrives (SSC-32: moving to it over its T time; Dynamixel: along its profile, at
+  // once without one), then reports. `stop` (polled every control step) ends it early.
   EmulateReport Run(double seconds, const std::function<bool()>& stop = {});
 
  private:

@@ -65,6 +65,11 @@ struct ServoExport {
 ServoExport EncodeServoExport(const Robot& robot, const ServoSamples& samples,
                               const ServoExportOptions& options);
 
+// What a serial player sends before the first row: for dynamixel2 a Sync Write of Torque
+// Enable (address 64) = 1 to every servo of the map, without which a Dynamixel does not move;
+// nothing for ssc32. Throws std::invalid_argument as EncodeServoRow does.
+std::vector<uint8_t> ServoStartBytes(const Robot& robot, const std::string& to);
+
 // One row of samples in the protocol's bytes: an SSC-32 group move (T = dt) or a Dynamixel
 // Sync Write. Throws std::invalid_argument as EncodeServoExport does for a format the robot
 // cannot take, and for pwm and joints-csv, which are tables, not serial commands.
