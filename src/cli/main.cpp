@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   evogait::cli::AddBenchOptimizers(*bench, status);
   evogait::cli::AddBenchThroughput(*bench, status);
   evogait::cli::AddBenchGetup(*bench, status);
+  evogait::cli::AddBenchHardware(*bench, status);
 
   evogait::cli::CheckIntegerOptions(app);
   try {

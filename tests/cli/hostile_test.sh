@@ -135,6 +135,10 @@ done <<'CASES'
 2|servo play: give --port DEV or --dry-run|servo play 1 --db run.db
 2|--port /nonexistent/tty: cannot open it: No such file or directory|servo play 1 --db run.db --port /nonexistent/tty
 2|--baud 12345: not a rate of the serial driver|servo play 1 --db run.db --port /dev/null --baud 12345
+2|bench hardware: robot 'aibo' has [hardware] protocol angles: no serial servo line|bench hardware --robot aibo --budget 1
+2|--robot: the robot is --run's; give one or the other|bench hardware --run 1 --db run.db --robot brat
+2|--seconds must be in [0, 3600], got -1|bench hardware --run 1 --db run.db --seconds -1
+2|run 2 has no individuals yet|bench hardware --run 2 --db run.db
 2|--baud: must be an integer, got '1e5'|servo play 1 --db run.db --dry-run --baud 1e5
 2|servo emulate: robot 'brat' (ssc32) cannot be driven with dynamixel2|servo emulate --robot brat --to dynamixel2
 2|--seconds must be in (0, 3600] (an hour), got 0|servo emulate --robot brat --seconds 0
