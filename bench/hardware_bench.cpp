@@ -7,8 +7,9 @@
 //
 // - sim: the run's episode settings (its control_dt) with that start: the gait as it learned.
 // - effects: the same at the hardware's rate (the export's dt), every command quantized to the
-//   servo's step, and delayed by the serial line's transmission time of one row at the map's
-//   baud (10 bits a byte); what the export and the line do, in simulation.
+//   servo's step, delayed by the serial line's transmission time of one row at the map's baud
+//   (10 bits a byte) and, on an SSC-32, reached over the row's T (episode.interpolate): what
+//   the export, the line and the controller do, in simulation.
 // - emulated: `servo play` into `servo emulate` over a pseudo-terminal in wall-clock time (the
 //   SSC-32's T interpolation or the Dynamixel's immediate goal, applied at the emulator's 2 ms
 //   steps). Lateness: each command's arrival at the emulator against the player's schedule.
@@ -127,6 +128,7 @@ nlohmann::json RunHardwareBench(const HardwareBenchOptions& o, const HardwareBen
   EpisodeSettings effects = sim;
   effects.control_dt = samples.dt;
   effects.quantize = true;
+  effects.interpolate = to == "ssc32";  // an SSC-32 moves to each row over its T
   const int baud = hw.baud > 0 ? hw.baud : 115200;
   const size_t row_bytes = EncodeServoRow(robot, to, samples.rad.front(), samples.dt).size();
   effects.latency = static_cast<double>(row_bytes) * 10 / baud;
@@ -165,14 +167,12 @@ nlohmann::json RunHardwareBench(const HardwareBenchOptions& o, const HardwareBen
   const ScheduleLateness late = LatenessAgainstSchedule(emulated.arrivals_s, samples.dt);
   const double emulated_speed = emulated.distance_m / walk_s;
 
-  nlohmann::json gait = {{"name", run->gait()}};
-  if (given.run) {
-    gait["run_id"] = given.run_id;
-  } else {
-    gait["learned"] = {{"budget", o.budget}, {"seed", o.seed}};
-  }
+  nlohmann::json learned_json = nullptr;
+  if (!given.run) learned_json = {{"budget", o.budget}, {"seed", o.seed}};
   return {{"robot", robot.name()},
-          {"gait", gait},
+          {"gait", run->gait()},
+          {"run_id", given.run ? nlohmann::json(given.run_id) : nlohmann::json(nullptr)},
+          {"learned", learned_json},
           {"protocol", to},
           {"rate_hz", 1 / samples.dt},
           {"walk_s", walk_s},
@@ -182,7 +182,10 @@ nlohmann::json RunHardwareBench(const HardwareBenchOptions& o, const HardwareBen
           {"effects_speed_mps", with_effects.speed},
           {"effects_fell", with_effects.fell},
           {"effects",
-           {{"control_dt_s", samples.dt}, {"quantize", true}, {"latency_s", effects.latency}}},
+           {{"control_dt_s", samples.dt},
+            {"quantize", true},
+            {"interpolate", effects.interpolate},
+            {"latency_s", effects.latency}}},
           {"emulated_speed_mps", emulated_speed},
           {"retained", plain.speed != 0 ? emulated_speed / plain.speed : 0.0},
           {"fell", emulated.fell},
@@ -194,6 +197,7 @@ nlohmann::json RunHardwareBench(const HardwareBenchOptions& o, const HardwareBen
           {"max_lateness_ms", late.max_ms},
           {"drift_ms_per_min", late.drift_ms_per_min},
           {"player_p99_late_ms", played.p99_late_ms},
+          {"player_realtime", played.realtime},
           {"table5",
            {{"sequential_speed_mps", seq.speed},
             {"parallel_speed_mps", plain.speed},
@@ -205,9 +209,8 @@ void PrintHardwareBench(const nlohmann::json& r, std::ostream& out) {
   out << fmt::format(
       "{} ({}, {} at {:.2f} Hz, {:.1f} s from standing: a {:.2f} s ramp, then "
       "whole cycles)\n",
-      r["robot"].get<std::string>(), r["gait"]["name"].get<std::string>(),
-      r["protocol"].get<std::string>(), r["rate_hz"].get<double>(), r["walk_s"].get<double>(),
-      r["ramp_s"].get<double>());
+      r["robot"].get<std::string>(), r["gait"].get<std::string>(), r["protocol"].get<std::string>(),
+      r["rate_hz"].get<double>(), r["walk_s"].get<double>(), r["ramp_s"].get<double>());
   auto line = [&](const char* what, double speed, bool fell) {
     out << fmt::format("  {:<34} {:7.4f} m/s{}\n", what, speed, fell ? "  (fell)" : "");
   };

@@ -129,9 +129,13 @@ void AddServoPlay(CLI::App& servo, int& status) {
         [] { return SignalGuard::requested(); }, /*paced=*/!o->dry_run);
     std::cerr << fmt::format(
         "{} {} rows ({}) at {:.2f} Hz in {:.2f} s; lateness p50 {:.3f} ms, p99 {:.3f} ms, max "
-        "{:.3f} ms{}\n",
+        "{:.3f} ms{}{}\n",
         o->dry_run ? "printed" : "sent", stats.rows, to, 1 / samples.dt, stats.wall_s,
         stats.p50_late_ms, stats.p99_late_ms, stats.max_late_ms,
+        o->dry_run || stats.realtime
+            ? ""
+            : " (normal priority: real-time scheduling needs root, CAP_SYS_NICE or an rtprio "
+              "limit; a loaded machine may delay rows)",
         stats.stopped ? "; stopped: ramped back to standing" : "");
     if (o->json) {
       std::cout << nlohmann::json{{"rows", stats.rows},
@@ -141,6 +145,7 @@ void AddServoPlay(CLI::App& servo, int& status) {
                                   {"p50_late_ms", stats.p50_late_ms},
                                   {"p99_late_ms", stats.p99_late_ms},
                                   {"max_late_ms", stats.max_late_ms},
+                                  {"realtime", stats.realtime},
                                   {"wall_s", stats.wall_s}}
                        .dump(2)
                 << "\n";

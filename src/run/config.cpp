@@ -36,9 +36,9 @@ nlohmann::json TomlToJson(const toml::table& table, const std::string& path) {
 }
 
 const std::vector<std::string> kEpisodeKeys = {
-    "episode.control_dt",   "episode.duration",     "episode.latency",
-    "episode.max_duration", "episode.quantize",     "episode.ramp",
-    "episode.settle",       "episode.stop_on_fall", "episode.updates"};
+    "episode.control_dt",   "episode.duration", "episode.interpolate", "episode.latency",
+    "episode.max_duration", "episode.quantize", "episode.ramp",        "episode.settle",
+    "episode.stop_on_fall", "episode.updates"};
 
 void SetEpisode(EpisodeSettings& e, const std::string& key, const nlohmann::json& v,
                 const std::string& where) {
@@ -72,12 +72,14 @@ void SetEpisode(EpisodeSettings& e, const std::string& key, const nlohmann::json
       throw std::invalid_argument(
           fmt::format("{}: episode.ramp must be in [0, 60] s, got {}", where, e.ramp));
     }
-  } else if (key == "stop_on_fall" || key == "quantize") {
+  } else if (key == "stop_on_fall" || key == "quantize" || key == "interpolate") {
     if (!v.is_boolean()) {
       throw std::invalid_argument(
           fmt::format("{}: episode.{} must be true or false, got {}", where, key, v.dump()));
     }
-    (key == "quantize" ? e.quantize : e.stop_on_fall) = v.get<bool>();
+    (key == "quantize"      ? e.quantize
+     : key == "interpolate" ? e.interpolate
+                            : e.stop_on_fall) = v.get<bool>();
   } else if (key == "latency") {
     e.latency = number();
     if (!(e.latency >= 0 && e.latency <= 1)) {
@@ -297,6 +299,7 @@ nlohmann::json LearnConfig::ToJson() const {
   if (episode.quantize) j["episode"]["quantize"] = true;
   if (episode.latency > 0) j["episode"]["latency"] = episode.latency;
   if (episode.sequential) j["episode"]["updates"] = "sequential";
+  if (episode.interpolate) j["episode"]["interpolate"] = true;
   return j;
 }
 
@@ -323,6 +326,7 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
   c.episode.quantize = e.value("quantize", false);
   c.episode.latency = e.value("latency", 0.0);
   c.episode.sequential = e.value("updates", std::string("parallel")) == "sequential";
+  c.episode.interpolate = e.value("interpolate", false);
   c.episode.start_lying =
       ParseFallDirection(e.value("start_lying", std::string("none")), "episode.start_lying");
   c.task = j.value("task", std::string("walk"));

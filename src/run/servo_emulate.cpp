@@ -20,6 +20,7 @@
 #include "evogait/servo/dynamixel2.hpp"
 #include "evogait/servo/ssc32.hpp"
 #include "evogait/sim/episode.hpp"
+#include "realtime.hpp"
 
 namespace evogait {
 namespace {
@@ -111,6 +112,7 @@ class Emulated : public GaitController {
   // Timestamps what arrives on the line as it arrives, for the control steps to take: the
   // arrival times are the line's, not the control step's.
   void Read() {
+    const run_internal::ScopedRealtime realtime(41);
     pollfd p{fd_, POLLIN, 0};
     char buf[4096];
     while (!done_) {

@@ -122,21 +122,27 @@ ServoSamples GaitSamples(const ResolvedRun& run, const Genome& genome,
   std::vector<double> standing(nj);
   for (size_t j = 0; j < nj; ++j) standing[j] = keep(j, joints[j].standing);
 
+  // The ramps are the simulated episode's (EpisodeSettings::ramp): the gait runs on in phase
+  // while its share grows from the standing pose, so the cycles after the ramp start where the
+  // ramp left the phase (still whole cycles: the cycle part loops) and the stop ramp eases the
+  // moving gait back out.
   const size_t ramp = static_cast<size_t>(std::lround(options.ramp_s / out.dt));
+  const double ramp_s = static_cast<double>(ramp) * out.dt;
+  const size_t cycle_n = cycle.size();
+  auto eased = [&](size_t phase, double x) {
+    std::vector<double> row(nj);
+    const std::vector<double>& gait = cycle[phase % cycle_n];
+    for (size_t j = 0; j < nj; ++j) row[j] = standing[j] + x * (gait[j] - standing[j]);
+    return row;
+  };
   for (size_t i = 0; i < ramp; ++i) {
-    // The simulated episode's own start (EpisodeSettings::ramp): eased into the gait.
-    const double x = RampShare(static_cast<double>(i) * out.dt, static_cast<double>(ramp) * out.dt);
-    std::vector<double> row(nj);
-    for (size_t j = 0; j < nj; ++j) row[j] = standing[j] + x * (cycle[0][j] - standing[j]);
-    out.rad.push_back(std::move(row));
+    out.rad.push_back(eased(i, RampShare(static_cast<double>(i) * out.dt, ramp_s)));
   }
-  for (int c = 0; c < options.cycles; ++c)
-    out.rad.insert(out.rad.end(), cycle.begin(), cycle.end());
+  const size_t gait_rows = cycle_n * static_cast<size_t>(options.cycles);
+  for (size_t i = ramp; i < ramp + gait_rows; ++i) out.rad.push_back(cycle[i % cycle_n]);
   for (size_t i = 1; i <= ramp; ++i) {
-    const double x = RampShare(static_cast<double>(i) * out.dt, static_cast<double>(ramp) * out.dt);
-    std::vector<double> row(nj);
-    for (size_t j = 0; j < nj; ++j) row[j] = cycle[0][j] + x * (standing[j] - cycle[0][j]);
-    out.rad.push_back(std::move(row));
+    out.rad.push_back(
+        eased(ramp + gait_rows + i - 1, 1 - RampShare(static_cast<double>(i) * out.dt, ramp_s)));
   }
   out.ramp_in = ramp;
   out.cycle = cycle.size();

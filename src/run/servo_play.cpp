@@ -11,10 +11,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include "evogait/sim/episode.hpp"
+#include "realtime.hpp"
 
 namespace evogait {
 namespace {
@@ -105,6 +107,9 @@ PlayStats PlayServoRows(
   PlayStats stats;
   if (samples.rad.empty()) return stats;
   const double dt = samples.dt;
+  std::optional<run_internal::ScopedRealtime> realtime;
+  if (paced) realtime.emplace(40);
+  stats.realtime = realtime && realtime->active();
   const Clock::time_point t0 = Clock::now();
   std::vector<double> late;
   size_t k = 0;

@@ -13,7 +13,8 @@
 //   rounded to the servo's step, then delayed by the randomized latency in whole control steps
 //   plus the fixed latency and, for sequential updates, servo i's i/n of a control step, both
 //   at the physics step: the ring keeps as many control steps' commands as the longest delay
-//   spans, and every physics step sets each servo from the row its delay points at.
+//   spans (one more to interpolate from), and every physics step sets each servo from the row
+//   its delay points at.
 // - unstable: NaN or |qvel| > 1e4 in the state, or a MuJoCo warning (bad qpos/qvel/qacc/ctrl,
 //   contact or constraint buffer full); the episode stops there with the reason.
 
@@ -261,14 +262,23 @@ struct Episode::Impl {
   // What the servos hold over physics step g of the gait (g = 0 its first): servo i the row of
   // the control step sent `delay` + update_offset[i] physics steps before (the start pose
   // before the first). Without latency or sequential updates that is row g / substeps.
-  void Apply(int64_t g, int substeps, int64_t delay, int ring_rows, const Robot& robot,
-             mjData* d) const {
+  // With `interpolate`, the servo is on its way from the row before: (s + 1) / substeps of it
+  // at the s-th physics step after the row arrived.
+  void Apply(int64_t g, int substeps, int64_t delay, int ring_rows, bool interpolate,
+             const Robot& robot, mjData* d) const {
     const auto& joints = robot.joints();
     const size_t n = joints.size();
+    auto row = [&](int64_t r, size_t i) {
+      return r < 0 ? initial[i] : ring[static_cast<size_t>(r % ring_rows) * n + i];
+    };
     for (size_t i = 0; i < n; ++i) {
       const int64_t sent = g - delay - update_offset[i];
-      const double v =
-          sent < 0 ? initial[i] : ring[static_cast<size_t>((sent / substeps) % ring_rows) * n + i];
+      double v = sent < 0 ? initial[i] : row(sent / substeps, i);
+      if (interpolate && sent >= 0) {
+        const double x = static_cast<double>(sent % substeps + 1) / substeps;
+        const double from = row(sent / substeps - 1, i);
+        v = from + x * (v - from);
+      }
       d->ctrl[joints[i].actuator_id] = v;
     }
   }
@@ -355,7 +365,8 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
         settings.sequential ? static_cast<int64_t>(i) * substeps / static_cast<int64_t>(n) : 0;
     max_offset = std::max(max_offset, s.update_offset[i]);
   }
-  const int ring_rows = static_cast<int>((delay + max_offset + substeps - 1) / substeps) + 1;
+  const int ring_rows = static_cast<int>((delay + max_offset + substeps - 1) / substeps) + 1 +
+                        (settings.interpolate ? 1 : 0);
   s.ring.resize(static_cast<size_t>(ring_rows) * n);
 
   Metrics out;
@@ -447,7 +458,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
 
     bool bad = false;
     for (int sub = 0; sub < substeps && !bad; ++sub) {
-      s.Apply(k * substeps + sub, substeps, delay, ring_rows, robot, d);
+      s.Apply(k * substeps + sub, substeps, delay, ring_rows, settings.interpolate, robot, d);
       mj_step(m, d);
       s.metrics.AddPhysicsStep(m, d);
       bad = Warned(d, t + (sub + 1) * ts, &out);

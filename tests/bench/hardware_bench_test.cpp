@@ -29,7 +29,9 @@ TEST(HardwareBenchTest, PlaysTheGaitIntoTheEmulatorAndComparesTheWalks) {
   std::ostringstream progress;
   const nlohmann::json r = RunHardwareBench(o, {&run, &genome, 7}, &progress);
   EXPECT_EQ(r["robot"], "quadruped");
-  EXPECT_EQ(r["gait"]["run_id"], 7);
+  EXPECT_EQ(r["gait"], "oscillator");
+  EXPECT_EQ(r["run_id"], 7);
+  EXPECT_TRUE(r["learned"].is_null());
   EXPECT_EQ(r["protocol"], "ssc32");  // the quadruped's PWM through an SSC-32
   EXPECT_GE(r["walk_s"].get<double>(), 1.8);
   EXPECT_GT(r["rows_sent"].get<int64_t>(), 80);

@@ -103,10 +103,12 @@ TEST(LearnConfigTest, HardwareEffectsRoundTripAndAreChecked) {
   c.Set("episode.quantize=true");
   c.Set("episode.latency=0.008");
   c.Set("episode.updates=sequential");
+  c.Set("episode.interpolate=true");
   const LearnConfig back = LearnConfig::FromJson(c.ToJson());
   EXPECT_TRUE(back.episode.quantize);
   EXPECT_EQ(back.episode.latency, 0.008);
   EXPECT_TRUE(back.episode.sequential);
+  EXPECT_TRUE(back.episode.interpolate);
   EXPECT_EQ(back.ToJson(), c.ToJson());
   EXPECT_EQ(ErrorOf([&] { c.Set("episode.updates=serial"); }),
             "--set: episode.updates must be \"parallel\" or \"sequential\", got \"serial\"");
@@ -116,8 +118,8 @@ TEST(LearnConfigTest, HardwareEffectsRoundTripAndAreChecked) {
             "--set: episode.quantize must be true or false, got 1");
   EXPECT_EQ(ErrorOf([&] { c.Set("episode.quantise=true"); }),
             "--set: unknown key 'episode.quantise'; valid: episode.control_dt, episode.duration, "
-            "episode.latency, episode.max_duration, episode.quantize, episode.ramp, "
-            "episode.settle, episode.stop_on_fall, episode.updates; did you mean "
+            "episode.interpolate, episode.latency, episode.max_duration, episode.quantize, "
+            "episode.ramp, episode.settle, episode.stop_on_fall, episode.updates; did you mean "
             "'episode.quantize'?");
 }
 

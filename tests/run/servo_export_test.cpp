@@ -12,6 +12,7 @@
 #include "evogait/core/rng.hpp"
 #include "evogait/servo/dynamixel2.hpp"
 #include "evogait/servo/ssc32.hpp"
+#include "evogait/sim/episode.hpp"
 
 namespace evogait {
 namespace {
@@ -64,8 +65,35 @@ TEST(ServoExportTest, OneLoopableCycleBetweenRampsFromAndToStanding) {
   }
 }
 
-// Whatever the genome (random, or far outside the gait's bounds), nothing is ever commanded
-// past a servo's hard limits, and the clamping is counted.
+// The ramps are the simulated episode's (episode.ramp): row i is the gait at i dt, in phase,
+// eased in from standing by RampShare; the cycles go on in that phase.
+TEST(ServoExportTest, TheRampsAreTheEpisodesRamp) {
+  const ResolvedRun run = RunOf("darwin");
+  ServoExportOptions o;
+  o.to = "joints-csv";
+  o.ramp_s = 0.7;
+  const Genome genome = run.setup.space.Initial();
+  const ServoSamples s = GaitSamples(run, genome, o);
+  const Robot& robot = run.robot();
+  auto controller = run.setup.task.gait->Controller(robot, genome);
+  StillSensors still(robot.joints().size(), robot.feet().size());
+  std::vector<double> gait(robot.joints().size());
+  const double ramp = static_cast<double>(s.ramp_in) * s.dt;
+  for (size_t i = 0; i < s.ramp_in + s.cycle; i += 7) {
+    const double t = static_cast<double>(i) * s.dt;
+    controller->Targets(still.At(t), gait);
+    const double x = RampShare(t, ramp);
+    for (size_t j = 0; j < gait.size(); ++j) {
+      const double standing = robot.joints()[j].standing;
+      const double want = std::clamp(standing + x * (gait[j] - standing), robot.joints()[j].lo,
+                                     robot.joints()[j].hi);
+      ASSERT_NEAR(s.rad[i][j], want, 1e-9) << "row " << i << ", " << robot.joints()[j].name;
+    }
+  }
+}
+
+// Whatever the genome (random, or far outside the gait's bounds) and the options, nothing is
+// ever commanded past a servo's hard limits, and the clamping is counted.
 TEST(ServoExportTest, NothingIsSentOutsideTheHardLimits) {
   for (const char* name : {"brat", "quadruped", "darwin"}) {
     const ResolvedRun run = RunOf(name);
@@ -82,9 +110,12 @@ TEST(ServoExportTest, NothingIsSentOutsideTheHardLimits) {
         g[i] = trial % 2 == 0 ? rng.Uniform(space[i].lo, space[i].hi)
                               : rng.Uniform(space[i].lo - 3 * span, space[i].hi + 3 * span);
       }
+      // And the extremes of the options: the slowest and fastest rates, no ramp, a long one.
       ServoExportOptions o;
       o.to = DefaultServoFormat(run.robot());
-      o.ramp_s = 0.2;
+      o.rate_hz = trial % 3 == 0 ? 1000 : trial % 3 == 1 ? 5 : 0;
+      o.ramp_s = trial % 4 == 0 ? 0 : trial % 4 == 1 ? 3 : 0.2;
+      o.cycles = trial % 5 == 0 ? 3 : 1;
       ServoSamples s;
       try {
         s = GaitSamples(run, g, o);

@@ -478,6 +478,35 @@ TEST(Episode, LatencyDelaysCommandsAtThePhysicsStep) {
             "episode: latency must be in [0, 1] s, got -1");
 }
 
+// episode.interpolate: the servo is on its way from the command before, reaching the new one
+// at the control step's last physics step.
+TEST(Episode, InterpolatedCommandsAreReachedOverTheControlStep) {
+  const auto robot = TinyOnServos();
+  const auto& joints = robot->joints();
+  EpisodeSettings settings;
+  settings.duration = 0.2;
+  settings.stop_on_fall = false;
+  settings.interpolate = true;
+  Episode episode(robot);
+  const std::vector<double> end = FinalCtrl(episode, settings);
+  for (size_t i = 0; i < joints.size(); ++i) {
+    EXPECT_NEAR(end[joints[i].actuator_id] - joints[i].standing, 0.009, 1e-12);
+  }
+  // Half a control step of latency: the last physics step is half way from step 8's command
+  // to step 9's (5 of 10 physics steps along).
+  settings.latency = 0.01;
+  const std::vector<double> half = FinalCtrl(episode, settings);
+  for (size_t i = 0; i < joints.size(); ++i) {
+    EXPECT_NEAR(half[joints[i].actuator_id] - joints[i].standing, 0.0085, 1e-12);
+  }
+  Trot a(*robot), b(*robot);
+  settings.duration = 1;
+  settings.latency = 0;
+  const Metrics smooth = episode.Run(a, settings);
+  settings.interpolate = false;
+  EXPECT_NE(smooth.torso_forward, episode.Run(b, settings).torso_forward);
+}
+
 // episode.updates = sequential (seed 000, section 6): servo i of n takes its command i/n of a
 // control step after servo 0. With half a step of latency on top, the last command reaches the
 // first half of the sweep before the episode ends, the second half after.

@@ -39,6 +39,7 @@ struct PlayStats {
   double p99_late_ms = 0;
   double max_late_ms = 0;
   double wall_s = 0;
+  bool realtime = false;  // paced at real-time priority (SCHED_FIFO): where the system allows
 };
 
 // Sends samples.rad row by row to `send` at t0 + k dt (steady clock, absolute deadlines).

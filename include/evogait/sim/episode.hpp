@@ -56,10 +56,13 @@ struct EpisodeSettings {
   // command to its servo taking it, at the physics step's resolution (beside the randomized
   // latency). sequential: seed 000's sequential program (section 6, Table 5), servo i of n
   // takes its command i/n of a control step after servo 0 (Robot::joints() order) instead of
-  // all at once.
+  // all at once. interpolate: each command is reached linearly over the control step from the
+  // one before (an SSC-32 group move whose T is the control step, as `servo export` writes
+  // them) instead of at once.
   bool quantize = false;
   double latency = 0;
   bool sequential = false;
+  bool interpolate = false;
   // The pose to place and settle the robot in instead of its standing pose: one angle per
   // actuated joint (Robot::joints() order), clamped into the ranges; empty: the robot's.
   std::vector<double> pose;
