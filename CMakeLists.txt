@@ -135,6 +135,7 @@ add_library(evogait
   src/run/sweep.cpp
   src/run/servo_export.cpp
   src/run/servo_play.cpp
+  src/run/evaluate_server.cpp
   src/run/servo_emulate.cpp
   src/report/report.cpp
   src/report/video.cpp
@@ -171,6 +172,7 @@ add_executable(evogait_cli
   src/cli/resume_cmd.cpp
   src/cli/runs_cmd.cpp
   src/cli/show_cmd.cpp
+  src/cli/evaluate_cmd.cpp
   src/cli/export_cmd.cpp
   src/cli/replay_cmd.cpp
   src/cli/sweep_cmd.cpp
@@ -256,6 +258,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/run/outputs_test.cpp
     tests/run/servo_export_test.cpp
     tests/run/servo_play_test.cpp
+    tests/run/evaluate_server_test.cpp
     tests/run/servo_emulate_test.cpp
     tests/run/recording_test.cpp
     tests/run/recorded_test.cpp
@@ -292,6 +295,9 @@ if(EVOGAIT_BUILD_TESTS)
   # Hostile input, table-driven: exit status, one line, nothing written or changed.
   add_test(NAME cli_hostile
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/hostile_test.sh $<TARGET_FILE:evogait_cli>)
+  # evogait evaluate --stdio from a shell pipe and a Python client.
+  add_test(NAME cli_evaluate
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/evaluate_test.sh $<TARGET_FILE:evogait_cli>)
   # Runs recorded by evogait 0.1.0 load, replay, resume and report.
   add_test(NAME cli_fixture
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/fixture_test.sh $<TARGET_FILE:evogait_cli>)
@@ -311,7 +317,7 @@ endif()
 # while by scripts/fuzz in a clang build with EVOGAIT_FUZZ; their corpora (tests/fuzz/corpus/NAME)
 # replayed by the normal build's tests, every input ever found kept passing.
 set(EVOGAIT_FUZZ_TARGETS robot_toml model urdf settings command_string run_record ssc32
-                          dynamixel2)
+                          dynamixel2 evaluate_request)
 foreach(target ${EVOGAIT_FUZZ_TARGETS})
   if(EVOGAIT_FUZZ)
     add_executable(evogait_fuzz_${target} tests/fuzz/${target}_fuzz.cpp)

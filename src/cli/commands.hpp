@@ -16,6 +16,7 @@ void AddRuns(CLI::App& app, int& status);
 void AddShow(CLI::App& app, int& status);
 void AddExport(CLI::App& app, int& status);
 void AddReplay(CLI::App& app, int& status);
+void AddEvaluate(CLI::App& app, int& status);
 void AddReport(CLI::App& app, int& status);
 void AddVideo(CLI::App& app, int& status);
 void AddSweep(CLI::App& app, int& status);

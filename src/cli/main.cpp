@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   evogait::cli::AddShow(app, status);
   evogait::cli::AddExport(app, status);
   evogait::cli::AddReplay(app, status);
+  evogait::cli::AddEvaluate(app, status);
   evogait::cli::AddReport(app, status);
   evogait::cli::AddVideo(app, status);
   evogait::cli::AddSweep(app, status);

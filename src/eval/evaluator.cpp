@@ -25,6 +25,7 @@ struct Evaluator::Pool {
   const std::vector<Genome>* genomes = nullptr;
   std::vector<Evaluation>* results = nullptr;
   int64_t generation = 0;
+  int64_t first_index = 0;  // the index of genomes[0] in its generation
   std::atomic<size_t> next{0};
   int active = 0;
   std::exception_ptr error;
@@ -32,7 +33,8 @@ struct Evaluator::Pool {
   void Work(Episode& episode) {
     for (size_t i = next.fetch_add(1); i < genomes->size(); i = next.fetch_add(1)) {
       try {
-        (*results)[i] = owner->Run(episode, (*genomes)[i], generation, static_cast<int64_t>(i));
+        (*results)[i] =
+            owner->Run(episode, (*genomes)[i], generation, first_index + static_cast<int64_t>(i));
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();
@@ -121,8 +123,11 @@ Evaluation Evaluator::EvaluateOne(const Genome& genome, int64_t generation, int6
   return e;
 }
 
-std::vector<Evaluation> Evaluator::Evaluate(const std::vector<Genome>& genomes,
-                                            int64_t generation) {
+std::vector<Evaluation> Evaluator::Evaluate(const std::vector<Genome>& genomes, int64_t generation,
+                                            int64_t first_index) {
+  if (first_index < 0) {
+    throw std::invalid_argument(fmt::format("first_index must be >= 0, got {}", first_index));
+  }
   std::vector<Evaluation> results(genomes.size());
   Pool& p = *pool_;
   {
@@ -130,6 +135,7 @@ std::vector<Evaluation> Evaluator::Evaluate(const std::vector<Genome>& genomes,
     p.genomes = &genomes;
     p.results = &results;
     p.generation = generation;
+    p.first_index = first_index;
     p.next = 0;
     p.error = nullptr;
     p.active = workers_ - 1;

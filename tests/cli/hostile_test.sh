@@ -126,6 +126,9 @@ done <<'CASES'
 2|unknown command 'lern'; did you mean 'learn'?|lern
 2|learn: unknown option '--bugdet'; did you mean '--budget'?|learn --bugdet 10
 2|unknown robot 'quadrupd' (built-in: aibo, brat, darwin, quadruped); did you mean 'quadruped'?|learn --robot quadrupd --db run.db --out new
+2|unknown robot 'quadrupd' (built-in: aibo, brat, darwin, quadruped); did you mean 'quadruped'?|evaluate --stdio --robot quadrupd
+2|evaluate: give --stdio (JSON lines on standard input and output, docs/protocol.md)|evaluate --robot brat
+2|--set: unknown key 'episode.ramps'|evaluate --stdio --set episode.ramps=1
 2|robot 'quadruped' drives its servos with pwm ([hardware]), which cannot take --to dynamixel2|servo export 1 --db run.db --to dynamixel2 -o new.bin
 2|--rate must be in (0, 1000] Hz, got 0|servo export 1 --db run.db --rate 0 -o new.csv
 2|--out: cannot write '/sys/kernel/gait.csv': |servo export 1 --db run.db -o /sys/kernel/gait.csv

@@ -46,7 +46,9 @@ class Evaluator {
   Evaluator(const Evaluator&) = delete;
   Evaluator& operator=(const Evaluator&) = delete;
 
-  std::vector<Evaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation);
+  // genomes[k] is index first_index + k of its generation: a batch can be the middle of one.
+  std::vector<Evaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation,
+                                   int64_t first_index = 0);
   // One evaluation on the calling thread (replay, tests).
   Evaluation EvaluateOne(const Genome& genome, int64_t generation, int64_t index);
 
