@@ -152,6 +152,33 @@ target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
 # elsewhere.
 target_compile_definitions(evogait PRIVATE EVOGAIT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# The Python module `evogait` (src/python), built when pybind11 is found: it lands in
+# <build>/python/ (PYTHONPATH=build/python) and installs into the interpreter's site packages.
+# Debian's python3-numpy and pybind11 belong to /usr/bin/python3, which is used unless
+# Python3_EXECUTABLE says otherwise (the first python3 on PATH may be another interpreter).
+option(EVOGAIT_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+if(EVOGAIT_BUILD_PYTHON AND NOT EVOGAIT_FUZZ AND NOT EVOGAIT_SANITIZE)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  # pybind11's FindPython reads Python_EXECUTABLE: the same interpreter, headers and all.
+  if(NOT DEFINED Python_EXECUTABLE AND DEFINED Python3_EXECUTABLE)
+    set(Python_EXECUTABLE ${Python3_EXECUTABLE})
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set_target_properties(evogait PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    pybind11_add_module(evogait_python MODULE src/python/module.cpp)
+    set_target_properties(evogait_python PROPERTIES OUTPUT_NAME evogait
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    target_link_libraries(evogait_python PRIVATE evogait fmt::fmt)
+    message(STATUS "evogait: Python module for ${Python_EXECUTABLE} in ${CMAKE_BINARY_DIR}/python")
+  else()
+    message(STATUS "evogait: pybind11 not found (Debian: pybind11-dev): no Python module")
+  endif()
+endif()
+
 # The experiments behind `evogait bench ...` (they reproduce the papers' tables).
 add_library(evogait_bench
   bench/functions.cpp
@@ -295,6 +322,14 @@ if(EVOGAIT_BUILD_TESTS)
   # Hostile input, table-driven: exit status, one line, nothing written or changed.
   add_test(NAME cli_hostile
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/hostile_test.sh $<TARGET_FILE:evogait_cli>)
+  # The Python module against the program's own runs, and the DEAP and Optuna examples.
+  if(TARGET evogait_python)
+    add_test(NAME python_evaluator
+             COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/evaluator_test.py
+                     $<TARGET_FILE:evogait_cli>)
+    set_tests_properties(python_evaluator PROPERTIES ENVIRONMENT
+                         "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  endif()
   # evogait evaluate --stdio from a shell pipe and a Python client.
   add_test(NAME cli_evaluate
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/evaluate_test.sh $<TARGET_FILE:evogait_cli>)

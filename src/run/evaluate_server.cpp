@@ -158,32 +158,37 @@ nlohmann::json EvaluateServer::Space() const {
           {"safe_lower", safe_lo},           {"safe_upper", safe_hi}};
 }
 
-std::vector<Genome> EvaluateServer::Checked(const EvaluateRequest& request,
-                                            nlohmann::json& warnings) const {
-  const SearchSpace& space = run_.setup.space;
+std::vector<Genome> PrepareGenomes(const SearchSpace& space, const std::vector<Genome>& genomes,
+                                   bool normalized, const std::string& name, bool single,
+                                   std::vector<std::string>* warnings) {
   std::vector<Genome> out;
-  for (size_t k = 0; k < request.genomes.size(); ++k) {
-    const std::string what = request.op == "replay" ? "genome" : fmt::format("genomes[{}]", k);
-    Genome g = request.genomes[k];
+  for (size_t k = 0; k < genomes.size(); ++k) {
+    const std::string what = single ? name : fmt::format("{}[{}]", name, k);
+    Genome g = genomes[k];
     space.CheckGenome(g, what);
     for (size_t i = 0; i < g.size(); ++i) {
-      const double lo = request.normalized ? 0.0 : space[i].lo;
-      const double hi = request.normalized ? 1.0 : space[i].hi;
+      const double lo = normalized ? 0.0 : space[i].lo;
+      const double hi = normalized ? 1.0 : space[i].hi;
       if (g[i] < lo || g[i] > hi) {
         const double in = std::clamp(g[i], lo, hi);
-        warnings.push_back(fmt::format("{}[{}] ({}) = {} is outside [{}, {}]: evaluated at {}",
-                                       what, i, space[i].name, g[i], lo, hi, in));
+        if (warnings) {
+          warnings->push_back(fmt::format("{}[{}] ({}) = {} is outside [{}, {}]: evaluated at {}",
+                                          what, i, space[i].name, g[i], lo, hi, in));
+        }
         g[i] = in;
       }
     }
-    out.push_back(request.normalized ? space.Denormalize(g) : g);
+    out.push_back(normalized ? space.Denormalize(g) : g);
   }
   return out;
 }
 
 nlohmann::json EvaluateServer::Evaluate(const EvaluateRequest& request) {
-  nlohmann::json warnings = nlohmann::json::array();
-  const std::vector<Genome> genomes = Checked(request, warnings);
+  std::vector<std::string> warnings;
+  const bool replay = request.op == "replay";
+  const std::vector<Genome> genomes =
+      PrepareGenomes(run_.setup.space, request.genomes, request.normalized,
+                     replay ? "genome" : "genomes", replay, &warnings);
   // The evaluator counts generations from 0, the run database from 1.
   const int64_t generation = request.generation - 1;
   nlohmann::json answer;
@@ -197,7 +202,7 @@ nlohmann::json EvaluateServer::Evaluate(const EvaluateRequest& request) {
     }
     answer["results"] = std::move(results);
   }
-  if (!warnings.empty()) answer["warnings"] = std::move(warnings);
+  if (!warnings.empty()) answer["warnings"] = warnings;
   return answer;
 }
 

@@ -22,6 +22,7 @@ BELOW = {
 BELOW["run"] = set().union(*BELOW.values()) | {"run"}
 BELOW["report"] = BELOW["run"] | {"report"}
 BELOW["cli"] = BELOW["report"] | {"cli"}
+BELOW["python"] = BELOW["report"] | {"python"}
 
 MAX_LINES = 700
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')

@@ -36,6 +36,14 @@ struct EvaluateRequest {
 // newer than kProtocolVersion. The genomes' lengths and values are the server's to check.
 EvaluateRequest ParseEvaluateRequest(std::string_view line);
 
+// `genomes` in the gait's units, ready for an Evaluator: each checked for its length and finite
+// values (std::invalid_argument naming "NAME[k]", or NAME alone for a single genome), mapped
+// from the unit box when `normalized`, and every value outside the bounds projected onto them
+// and said in `warnings` ("NAME[k][i] (PARAMETER) = V is outside [LO, HI]: evaluated at X").
+std::vector<Genome> PrepareGenomes(const SearchSpace& space, const std::vector<Genome>& genomes,
+                                   bool normalized, const std::string& name, bool single,
+                                   std::vector<std::string>* warnings);
+
 class EvaluateServer {
  public:
   // Serves `run`'s task (kept by reference: it must outlive the server) on `workers` threads
@@ -53,10 +61,6 @@ class EvaluateServer {
  private:
   nlohmann::json Space() const;
   nlohmann::json Evaluate(const EvaluateRequest& request);
-  // The genomes in the gait's units, inside the bounds: each value outside them is projected
-  // onto them and said in `warnings`. Throws std::invalid_argument for a wrong length or a
-  // value that is not finite.
-  std::vector<Genome> Checked(const EvaluateRequest& request, nlohmann::json& warnings) const;
 
   const ResolvedRun& run_;
   Evaluator evaluator_;

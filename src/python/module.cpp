@@ -1,0 +1,210 @@
+// The Python module `evogait` (pybind11): evogait's evaluator for optimizers written in Python
+// (DEAP, Optuna, Nevergrad, ...). The numbers are the command line's: a configuration resolves
+// as `evogait learn` resolves it, and genome k of (generation g, first_index i) scores what a
+// learn run with the same settings and seed recorded for individual i + k of generation g.
+// Evaluations run on the evaluator's threads with the GIL released.
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "evogait/core/version.hpp"
+#include "evogait/eval/evaluator.hpp"
+#include "evogait/run/config.hpp"
+#include "evogait/run/evaluate_server.hpp"
+#include "evogait/run/resolve.hpp"
+
+namespace py = pybind11;
+
+namespace evogait::python {
+namespace {
+
+// JSON as Python objects: dicts, lists, floats, ints, bools, None.
+py::object ToPython(const nlohmann::json& j) {
+  switch (j.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& item : j.items()) d[py::str(item.key())] = ToPython(item.value());
+      return d;
+    }
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const nlohmann::json& v : j) l.append(ToPython(v));
+      return l;
+    }
+    case nlohmann::json::value_t::string:
+      return py::str(j.get<std::string>());
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(j.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(j.get<int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(j.get<uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(j.get<double>());
+    default:
+      return py::none();
+  }
+}
+
+struct Space {
+  std::vector<std::string> names;
+  std::vector<double> lower, upper, initial, safe_lower, safe_upper;
+  size_t dim() const { return names.size(); }
+};
+
+struct PyEvaluation {
+  double fitness = 0;
+  int episodes = 0;
+  py::dict metrics, flags;
+};
+
+class PyEvaluator {
+ public:
+  PyEvaluator(const std::string& robot, const std::string& model, const std::string& gait,
+              const std::string& fitness, const py::dict& settings, int workers, uint64_t seed,
+              const std::vector<std::string>& mesh_paths) {
+    LearnConfig c;
+    c.robot = model.empty() && robot.empty() ? "quadruped" : robot;
+    c.model = model;
+    c.gait = gait;
+    c.fitness = fitness;
+    c.seed = seed;
+    CheckWorkers(workers, "workers");
+    c.workers = workers;
+    c.mesh_paths = mesh_paths;
+    // Each setting as --set takes it: the value as JSON text.
+    const py::object dumps = py::module_::import("json").attr("dumps");
+    for (const auto& item : settings) {
+      c.Set(py::str(item.first).cast<std::string>() + "=" + dumps(item.second).cast<std::string>());
+    }
+    run_ = std::make_unique<ResolvedRun>(Resolve(c));
+    evaluator_ =
+        std::make_unique<Evaluator>(run_->setup.task, run_->setup.workers, run_->setup.seed);
+    const SearchSpace& s = run_->setup.space;
+    space_.names = run_->ParameterNames();
+    space_.lower = s.Lower();
+    space_.upper = s.Upper();
+    space_.initial = s.Initial();
+    for (size_t i = 0; i < s.dim(); ++i) {
+      space_.safe_lower.push_back(s.SafeLo(i));
+      space_.safe_upper.push_back(s.SafeHi(i));
+    }
+  }
+
+  const Space& space() const { return space_; }
+  std::string robot() const { return run_->robot().name(); }
+  std::string gait() const { return run_->gait(); }
+  std::string fitness() const { return run_->fitness(); }
+  uint64_t seed() const { return run_->setup.seed; }
+  int workers() const { return evaluator_->workers(); }
+
+  std::vector<Evaluation> Run(const std::vector<Genome>& genomes, int64_t generation,
+                              int64_t first_index, bool normalized) {
+    if (generation < 1) {
+      throw std::invalid_argument(
+          fmt::format("generation must be >= 1 (the run database's count), got {}", generation));
+    }
+    std::vector<std::string> warnings;
+    const std::vector<Genome> ready =
+        PrepareGenomes(run_->setup.space, genomes, normalized, "genomes", false, &warnings);
+    if (!warnings.empty()) {
+      const py::object warn = py::module_::import("warnings").attr("warn");
+      for (const std::string& w : warnings)
+        warn(w, py::module_::import("builtins").attr("UserWarning"), 2);
+    }
+    py::gil_scoped_release release;
+    // The evaluator counts generations from 0, the run database from 1.
+    return evaluator_->Evaluate(ready, generation - 1, first_index);
+  }
+
+  std::vector<PyEvaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation,
+                                     int64_t first_index, bool normalized) {
+    std::vector<PyEvaluation> out;
+    for (const Evaluation& e : Run(genomes, generation, first_index, normalized)) {
+      PyEvaluation p;
+      p.fitness = e.fitness;
+      p.episodes = e.episodes;
+      p.metrics = ToPython(e.metrics.ToJson());
+      p.flags = ToPython(nlohmann::json(e.flags));
+      out.push_back(std::move(p));
+    }
+    return out;
+  }
+
+  py::array_t<double> Fitnesses(const std::vector<Genome>& genomes, int64_t generation,
+                                int64_t first_index, bool normalized) {
+    const std::vector<Evaluation> e = Run(genomes, generation, first_index, normalized);
+    py::array_t<double> out(static_cast<py::ssize_t>(e.size()));
+    auto view = out.mutable_unchecked<1>();
+    for (size_t i = 0; i < e.size(); ++i) view(static_cast<py::ssize_t>(i)) = e[i].fitness;
+    return out;
+  }
+
+ private:
+  std::unique_ptr<ResolvedRun> run_;
+  std::unique_ptr<Evaluator> evaluator_;
+  Space space_;
+};
+
+}  // namespace
+}  // namespace evogait::python
+
+PYBIND11_MODULE(evogait, m) {
+  using namespace evogait::python;
+  m.doc() =
+      "evogait's evaluator for optimizers in Python: a robot walking a gait in MuJoCo, scored by "
+      "a fitness. Bad arguments raise ValueError with the command line's message.";
+  m.attr("__version__") = evogait::kVersion;
+  m.attr("PROTOCOL_VERSION") = evogait::kProtocolVersion;
+
+  py::class_<Space>(m, "Space", "The search space, in the gait's own units")
+      .def_property_readonly("dim", &Space::dim)
+      .def_readonly("names", &Space::names)
+      .def_readonly("lower", &Space::lower)
+      .def_readonly("upper", &Space::upper)
+      .def_readonly("initial", &Space::initial, "The robot's designed gait: where learn starts")
+      .def_readonly("safe_lower", &Space::safe_lower, "Seed 003's safe regions")
+      .def_readonly("safe_upper", &Space::safe_upper)
+      .def("__repr__", [](const Space& s) { return fmt::format("Space(dim={})", s.dim()); });
+
+  py::class_<PyEvaluation>(m, "Evaluation", "One genome's score")
+      .def_readonly("fitness", &PyEvaluation::fitness)
+      .def_readonly("episodes", &PyEvaluation::episodes)
+      .def_readonly("metrics", &PyEvaluation::metrics,
+                    "Every metric of the episode the fitness came from (best.json's keys)")
+      .def_readonly("flags", &PyEvaluation::flags)
+      .def("__repr__", [](const PyEvaluation& e) {
+        return fmt::format(
+            "Evaluation(fitness={}, mean_speed={})", e.fitness,
+            e.metrics.contains("mean_speed") ? e.metrics["mean_speed"].cast<double>() : 0.0);
+      });
+
+  py::class_<PyEvaluator>(m, "Evaluator",
+                          "A configuration resolved as `evogait learn` resolves it, ready to "
+                          "score genomes on `workers` threads (0: one per core)")
+      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,
+                    const py::dict&, int, uint64_t, const std::vector<std::string>&>(),
+           py::kw_only(), py::arg("robot") = "", py::arg("model") = "", py::arg("gait") = "",
+           py::arg("fitness") = "", py::arg("settings") = py::dict(), py::arg("workers") = 0,
+           py::arg("seed") = 1, py::arg("mesh_paths") = std::vector<std::string>{})
+      .def_property_readonly("space", &PyEvaluator::space,
+                             py::return_value_policy::reference_internal)
+      .def_property_readonly("robot", &PyEvaluator::robot)
+      .def_property_readonly("gait", &PyEvaluator::gait)
+      .def_property_readonly("fitness", &PyEvaluator::fitness)
+      .def_property_readonly("seed", &PyEvaluator::seed)
+      .def_property_readonly("workers", &PyEvaluator::workers)
+      .def("evaluate", &PyEvaluator::Evaluate, py::arg("genomes"), py::kw_only(),
+           py::arg("generation") = 1, py::arg("first_index") = 0, py::arg("normalized") = false,
+           "Scores a batch in parallel: a list of Evaluation, one per genome. Genomes are in the "
+           "gait's units (on the unit box with normalized=True); values outside the bounds are "
+           "projected onto them with a warning.")
+      .def("fitnesses", &PyEvaluator::Fitnesses, py::arg("genomes"), py::kw_only(),
+           py::arg("generation") = 1, py::arg("first_index") = 0, py::arg("normalized") = false,
+           "The fitnesses of a batch as a NumPy array (evaluate without the metrics)");
+}
