@@ -30,6 +30,7 @@ if(EVOGAIT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -141,7 +142,9 @@ add_library(evogait
   src/report/video.cpp
   ${EVOGAIT_VIEWER_CPP}
 )
-target_include_directories(evogait PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(evogait PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                          $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # nlohmann/json and fmt are in nearly every file and dominate compile time.
 set(EVOGAIT_PCH <nlohmann/json.hpp> <fmt/format.h> <string> <vector> <memory> <algorithm>)
 target_precompile_headers(evogait PRIVATE ${EVOGAIT_PCH})
@@ -150,7 +153,10 @@ target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco
                               OpenGL::EGL tinyxml2::tinyxml2)
 # Built-in robots are found under the source tree's robots/ unless EVOGAIT_DATA points
 # elsewhere.
-target_compile_definitions(evogait PRIVATE EVOGAIT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Installed (cmake --install), they are under share/evogait, where the library looks when the
+# source tree is gone.
+target_compile_definitions(evogait PRIVATE EVOGAIT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                           EVOGAIT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/evogait")
 
 # The Python module `evogait` (src/python), built when pybind11 is found: it lands in
 # <build>/python/ (PYTHONPATH=build/python) and installs into the interpreter's site packages.
@@ -324,12 +330,19 @@ if(EVOGAIT_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/hostile_test.sh $<TARGET_FILE:evogait_cli>)
   # The Python module against the program's own runs, and the DEAP and Optuna examples.
   if(TARGET evogait_python)
-    add_test(NAME python_evaluator
-             COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/evaluator_test.py
+    add_test(NAME python_module
+             COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/python/module_test.py
                      $<TARGET_FILE:evogait_cli>)
-    set_tests_properties(python_evaluator PROPERTIES ENVIRONMENT
+    set_tests_properties(python_module PROPERTIES ENVIRONMENT
                          "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
   endif()
+  # cmake --install used from outside the tree: find_package(evogait), pkg-config, the Python
+  # module, every public header on its own.
+  add_test(NAME install
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/install_test.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR} $<$<TARGET_EXISTS:evogait_python>:${Python_EXECUTABLE}>)
+  # The longest test: started first, so that the others run beside it.
+  set_tests_properties(install PROPERTIES COST 1000)
   # evogait evaluate --stdio from a shell pipe and a Python client.
   add_test(NAME cli_evaluate
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/evaluate_test.sh $<TARGET_FILE:evogait_cli>)
@@ -370,6 +383,33 @@ foreach(target ${EVOGAIT_FUZZ_TARGETS})
              COMMAND evogait_fuzz_replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/corpus/${target})
   endif()
 endforeach()
+
+# cmake --install: the program, the library with its public headers and CMake package
+# (find_package(evogait) -> evogait::evogait) and pkg-config file, the built-in robots, and the
+# Python module into the interpreter's dist-packages under the prefix.
+include(CMakePackageConfigHelpers)
+install(TARGETS evogait EXPORT evogaitTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS evogait_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/evogait DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_BINARY_DIR}/generated/evogait/core/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/evogait/core)
+install(DIRECTORY robots DESTINATION ${CMAKE_INSTALL_DATADIR}/evogait)
+install(EXPORT evogaitTargets NAMESPACE evogait::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/evogait)
+configure_package_config_file(cmake/evogaitConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/evogaitConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/evogait)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/evogaitConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/evogaitConfig.cmake ${CMAKE_BINARY_DIR}/evogaitConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/evogait)
+configure_file(cmake/evogait.pc.in ${CMAKE_BINARY_DIR}/evogait.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/evogait.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(TARGET evogait_python)
+  install(TARGETS evogait_python LIBRARY DESTINATION
+          ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+endif()
 
 if(EVOGAIT_BUILD_BENCH)
   find_package(benchmark REQUIRED)

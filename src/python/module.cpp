@@ -8,15 +8,20 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "evogait/core/version.hpp"
 #include "evogait/eval/evaluator.hpp"
+#include "evogait/eval/learn.hpp"
 #include "evogait/run/config.hpp"
 #include "evogait/run/evaluate_server.hpp"
+#include "evogait/run/recording.hpp"
 #include "evogait/run/resolve.hpp"
+#include "evogait/store/store.hpp"
 
 namespace py = pybind11;
 
@@ -63,25 +68,136 @@ struct PyEvaluation {
   py::dict metrics, flags;
 };
 
+// A configuration as `evogait learn` takes it, `settings` as its --set.
+LearnConfig ConfigOf(const std::string& robot, const std::string& model, const std::string& gait,
+                     const std::string& fitness, const py::dict& settings, int workers,
+                     uint64_t seed) {
+  LearnConfig c;
+  c.robot = model.empty() && robot.empty() ? "quadruped" : robot;
+  c.model = model;
+  c.gait = gait;
+  c.fitness = fitness;
+  c.seed = seed;
+  CheckWorkers(workers, "workers");
+  c.workers = workers;
+  // Each setting as --set takes it: the value as JSON text.
+  const py::object dumps = py::module_::import("json").attr("dumps");
+  for (const auto& item : settings) {
+    c.Set(py::str(item.first).cast<std::string>() + "=" + dumps(item.second).cast<std::string>());
+  }
+  return c;
+}
+
+py::dict GenomeDict(const std::vector<std::string>& names, const std::vector<double>& genome) {
+  py::dict d;
+  for (size_t i = 0; i < genome.size() && i < names.size(); ++i) d[py::str(names[i])] = genome[i];
+  return d;
+}
+
+// A recorded learn run, as `evogait learn --json` reports it, with its id and database.
+py::dict Learn(const std::string& robot, const std::string& model, const std::string& gait,
+               const std::string& optimizer, const std::string& fitness, int64_t budget,
+               const py::dict& settings, int workers, uint64_t seed, const py::object& db,
+               const std::string& name) {
+  LearnConfig c = ConfigOf(robot, model, gait, fitness, settings, workers, seed);
+  c.optimizer = optimizer;
+  CheckBudget(budget, "budget");
+  c.budget = budget;
+  const ResolvedRun run = Resolve(c);
+  Recording rec;
+  rec.create_db = db.is_none() ? "" : db.cast<std::string>();
+  rec.name = name;
+  std::unique_ptr<RunStore> store;
+  if (!rec.create_db.empty() && std::filesystem::exists(rec.create_db)) {
+    store = std::make_unique<RunStore>(rec.create_db, RunStore::Mode::kExisting);
+    rec.store = store.get();
+  }
+  // Ctrl-C: Python sees the signal at each generation's end; the run stops there, recorded to
+  // its last complete generation, and KeyboardInterrupt is raised.
+  std::atomic<bool> stop{false};
+  LearnHooks hooks;
+  hooks.interrupted = [&stop] { return stop.load(); };
+  hooks.progress = [&stop](const GenerationStats&) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) stop = true;
+  };
+  RunRecord record;
+  {
+    py::gil_scoped_release release;
+    record = LearnRecorded(run, rec, hooks);
+  }
+  if (stop) throw py::error_already_set();
+  py::dict out = ToPython(record.summary.is_null() ? nlohmann::json::object() : record.summary);
+  out["run_id"] = record.id != 0 ? py::object(py::int_(record.id)) : py::object(py::none());
+  out["db"] = rec.store_path.empty() ? py::object(py::none()) : py::object(py::str(rec.store_path));
+  if (record.best) {
+    out["best_fitness"] = record.best->fitness;
+    out["best_genome"] = GenomeDict(run.ParameterNames(), record.best->genome);
+  }
+  return out;
+}
+
+// The run database, read-only, as Python lists and dicts (pandas.DataFrame takes them).
+class PyStore {
+ public:
+  explicit PyStore(const std::string& path) : store_(path, RunStore::Mode::kExisting) {}
+  py::list Runs() const {
+    py::list out;
+    for (const RunRecord& r : store_.Runs()) {
+      py::dict d;
+      d["id"] = r.id;
+      d["name"] = r.name;
+      d["status"] = r.status;
+      d["stop_reason"] = r.stop_reason;
+      d["created"] = r.created;
+      d["robot"] = r.robot;
+      d["gait"] = r.gait;
+      d["optimizer"] = r.optimizer;
+      d["fitness"] = r.fitness;
+      d["seed"] = r.seed;
+      d["generations"] = r.generations;
+      d["evaluations"] = r.evaluations;
+      d["best_fitness"] = r.best_fitness;
+      d["best_speed_mps"] = r.best_speed_mps;
+      d["wall_s"] = r.wall_s;
+      out.append(std::move(d));
+    }
+    return out;
+  }
+  py::list Generations(int64_t run_id) const {
+    py::list out;
+    for (const GenerationStats& g : store_.Generations(run_id)) out.append(ToPython(g));
+    return out;
+  }
+  py::list Individuals(int64_t run_id) const {
+    const RunRecord run = store_.Load(run_id);
+    py::list out;
+    for (const IndividualRecord& i : store_.Individuals(run_id)) {
+      py::dict d;
+      d["id"] = i.id;
+      d["generation"] = i.generation;
+      d["index"] = i.index;
+      d["fitness"] = i.fitness;
+      d["episodes"] = i.episodes;
+      d["genome"] = GenomeDict(run.parameter_names, i.genome);
+      d["flags"] = ToPython(i.flags);
+      d["metrics"] = ToPython(i.metrics);
+      out.append(std::move(d));
+    }
+    return out;
+  }
+
+ private:
+  RunStore store_;
+};
+
 class PyEvaluator {
  public:
   PyEvaluator(const std::string& robot, const std::string& model, const std::string& gait,
               const std::string& fitness, const py::dict& settings, int workers, uint64_t seed,
               const std::vector<std::string>& mesh_paths) {
-    LearnConfig c;
-    c.robot = model.empty() && robot.empty() ? "quadruped" : robot;
-    c.model = model;
-    c.gait = gait;
-    c.fitness = fitness;
-    c.seed = seed;
-    CheckWorkers(workers, "workers");
-    c.workers = workers;
+    LearnConfig c = ConfigOf(robot, model, gait, fitness, settings, workers, seed);
     c.mesh_paths = mesh_paths;
-    // Each setting as --set takes it: the value as JSON text.
-    const py::object dumps = py::module_::import("json").attr("dumps");
-    for (const auto& item : settings) {
-      c.Set(py::str(item.first).cast<std::string>() + "=" + dumps(item.second).cast<std::string>());
-    }
     run_ = std::make_unique<ResolvedRun>(Resolve(c));
     evaluator_ =
         std::make_unique<Evaluator>(run_->setup.task, run_->setup.workers, run_->setup.seed);
@@ -183,6 +299,23 @@ PYBIND11_MODULE(evogait, m) {
             "Evaluation(fitness={}, mean_speed={})", e.fitness,
             e.metrics.contains("mean_speed") ? e.metrics["mean_speed"].cast<double>() : 0.0);
       });
+
+  m.def("learn", &Learn, py::kw_only(), py::arg("robot") = "", py::arg("model") = "",
+        py::arg("gait") = "", py::arg("optimizer") = "", py::arg("fitness") = "",
+        py::arg("budget") = 1800, py::arg("settings") = py::dict(), py::arg("workers") = 0,
+        py::arg("seed") = 1, py::arg("db") = py::str(evogait::kDefaultDbFile), py::arg("name") = "",
+        "A whole learn run, recorded in `db` (None: not recorded) as `evogait learn` records "
+        "it: returns learn --json's summary with run_id, db, best_fitness and best_genome. "
+        "Ctrl-C stops it at the end of the generation under way, raising KeyboardInterrupt.");
+
+  py::class_<PyStore>(m, "Store", "A run database, read-only: runs, generations, individuals")
+      .def(py::init<const std::string&>(), py::arg("path") = evogait::kDefaultDbFile)
+      .def("runs", &PyStore::Runs, "Every run: one dict each")
+      .def("generations", &PyStore::Generations, py::arg("run_id"),
+           "A run's generations: one dict each (best and mean fitness, evaluations, ...)")
+      .def("individuals", &PyStore::Individuals, py::arg("run_id"),
+           "A run's individuals by generation and index: genome (a dict by parameter name), "
+           "fitness, flags, every metric");
 
   py::class_<PyEvaluator>(m, "Evaluator",
                           "A configuration resolved as `evogait learn` resolves it, ready to "

@@ -187,10 +187,18 @@ std::shared_ptr<const Robot> RobotLoader::Make(sim::ModelPtr model, Parts parts,
 
 namespace {
 
+// Where the built-in robots are: $EVOGAIT_DATA, else the source tree the library was built
+// from while it is there, else where `cmake --install` put them.
 std::filesystem::path DataDir() {
   if (const char* d = std::getenv("EVOGAIT_DATA"); d && *d) return d;
 #ifdef EVOGAIT_DATA_DIR
-  return EVOGAIT_DATA_DIR;
+  std::error_code ec;
+  if (std::filesystem::is_directory(std::filesystem::path(EVOGAIT_DATA_DIR) / "robots", ec)) {
+    return EVOGAIT_DATA_DIR;
+  }
+#endif
+#ifdef EVOGAIT_INSTALL_DATA_DIR
+  return EVOGAIT_INSTALL_DATA_DIR;
 #else
   return ".";
 #endif

@@ -2,7 +2,7 @@
 """The Python module: the same numbers as the command line, errors as ValueError with the
 command line's messages, the GIL released while genomes are scored, the examples running.
 
-    PYTHONPATH=build/python python3 tests/python/evaluator_test.py EVOGAIT_BINARY"""
+    PYTHONPATH=build/python python3 tests/python/module_test.py EVOGAIT_BINARY"""
 import json
 import math
 import os
@@ -116,6 +116,34 @@ class EvaluatorTest(unittest.TestCase):
         worker.join()
         # Four 3 s episodes take a good fraction of a second: the main thread ran meanwhile.
         self.assertGreater(ticks, 20)
+
+
+class LearnAndStoreTest(unittest.TestCase):
+    def test_a_learn_run_from_python_is_the_command_lines(self):
+        with tempfile.TemporaryDirectory() as d:
+            db = os.path.join(d, "py.db")
+            r = evogait.learn(robot="quadruped", budget=24, workers=2, seed=3, settings=TINY,
+                              db=db)
+            self.assertEqual((r["run_id"], r["db"]), (1, db))
+            cli = subprocess.run(
+                [BIN, "learn", "--budget", "24", "--workers", "1", "--seed", "3",
+                 "--set", "episode.duration=0.5", "--set", "episode.settle=0.2",
+                 "--db", os.path.join(d, "cli.db"), "--out", os.path.join(d, "out"), "--json"],
+                check=True, capture_output=True, text=True)
+            self.assertEqual(r["best_fitness"], json.loads(cli.stdout)["best_fitness"])
+            store = evogait.Store(db)
+            runs = store.runs()
+            self.assertEqual([(x["id"], x["status"]) for x in runs], [(1, "finished")])
+            individuals = store.individuals(1)
+            self.assertEqual(len(individuals), runs[0]["evaluations"])
+            self.assertEqual(max(i["fitness"] for i in individuals), r["best_fitness"])
+            self.assertEqual(set(individuals[0]["genome"]), set(r["best_genome"]))
+            self.assertEqual(len(store.generations(1)), runs[0]["generations"])
+        self.assertIsNone(evogait.learn(budget=12, settings=TINY, workers=1, db=None)["run_id"])
+        with self.assertRaisesRegex(ValueError, r"^budget must be >= 1, got 0$"):
+            evogait.learn(budget=0, db=None)
+        with self.assertRaisesRegex(ValueError, r"no such run database"):
+            evogait.Store(os.path.join(tempfile.gettempdir(), "evogait-none", "x.db"))
 
 
 class ExamplesTest(unittest.TestCase):
