@@ -10,7 +10,9 @@
 
 #include <atomic>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -220,7 +222,8 @@ class PyEvaluator {
   int workers() const { return evaluator_->workers(); }
 
   std::vector<Evaluation> Run(const std::vector<Genome>& genomes, int64_t generation,
-                              int64_t first_index, bool normalized) {
+                              int64_t first_index, bool normalized,
+                              const std::optional<uint64_t>& seed) {
     if (generation < 1) {
       throw std::invalid_argument(
           fmt::format("generation must be >= 1 (the run database's count), got {}", generation));
@@ -233,15 +236,24 @@ class PyEvaluator {
       for (const std::string& w : warnings)
         warn(w, py::module_::import("builtins").attr("UserWarning"), 2);
     }
+    // Another seed: an evaluator of its own (one mjData per worker), kept for the next call.
+    Evaluator* evaluator = evaluator_.get();
+    if (seed && *seed != run_->setup.seed) {
+      std::unique_ptr<Evaluator>& other = by_seed_[*seed];
+      if (!other)
+        other = std::make_unique<Evaluator>(run_->setup.task, evaluator_->workers(), *seed);
+      evaluator = other.get();
+    }
     py::gil_scoped_release release;
     // The evaluator counts generations from 0, the run database from 1.
-    return evaluator_->Evaluate(ready, generation - 1, first_index);
+    return evaluator->Evaluate(ready, generation - 1, first_index);
   }
 
   std::vector<PyEvaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation,
-                                     int64_t first_index, bool normalized) {
+                                     int64_t first_index, bool normalized,
+                                     const std::optional<uint64_t>& seed) {
     std::vector<PyEvaluation> out;
-    for (const Evaluation& e : Run(genomes, generation, first_index, normalized)) {
+    for (const Evaluation& e : Run(genomes, generation, first_index, normalized, seed)) {
       PyEvaluation p;
       p.fitness = e.fitness;
       p.episodes = e.episodes;
@@ -253,8 +265,9 @@ class PyEvaluator {
   }
 
   py::array_t<double> Fitnesses(const std::vector<Genome>& genomes, int64_t generation,
-                                int64_t first_index, bool normalized) {
-    const std::vector<Evaluation> e = Run(genomes, generation, first_index, normalized);
+                                int64_t first_index, bool normalized,
+                                const std::optional<uint64_t>& seed) {
+    const std::vector<Evaluation> e = Run(genomes, generation, first_index, normalized, seed);
     py::array_t<double> out(static_cast<py::ssize_t>(e.size()));
     auto view = out.mutable_unchecked<1>();
     for (size_t i = 0; i < e.size(); ++i) view(static_cast<py::ssize_t>(i)) = e[i].fitness;
@@ -264,6 +277,7 @@ class PyEvaluator {
  private:
   std::unique_ptr<ResolvedRun> run_;
   std::unique_ptr<Evaluator> evaluator_;
+  std::map<uint64_t, std::unique_ptr<Evaluator>> by_seed_;
   Space space_;
 };
 
@@ -315,7 +329,23 @@ PYBIND11_MODULE(evogait, m) {
            "A run's generations: one dict each (best and mean fitness, evaluations, ...)")
       .def("individuals", &PyStore::Individuals, py::arg("run_id"),
            "A run's individuals by generation and index: genome (a dict by parameter name), "
-           "fitness, flags, every metric");
+           "fitness, flags, every metric")
+      .def(
+          "frame",
+          [](const PyStore& store, int64_t run_id) {
+            py::module_ pandas;
+            try {
+              pandas = py::module_::import("pandas");
+            } catch (const py::error_already_set&) {
+              throw py::import_error(
+                  "Store.frame needs pandas (Debian: python3-pandas); Store.individuals() gives "
+                  "the same rows as dicts");
+            }
+            return pandas.attr("json_normalize")(store.Individuals(run_id));
+          },
+          py::arg("run_id"),
+          "A run's individuals as a pandas DataFrame, one column per genome parameter "
+          "(genome.NAME) and metric (metrics.NAME)");
 
   py::class_<PyEvaluator>(m, "Evaluator",
                           "A configuration resolved as `evogait learn` resolves it, ready to "
@@ -334,10 +364,13 @@ PYBIND11_MODULE(evogait, m) {
       .def_property_readonly("workers", &PyEvaluator::workers)
       .def("evaluate", &PyEvaluator::Evaluate, py::arg("genomes"), py::kw_only(),
            py::arg("generation") = 1, py::arg("first_index") = 0, py::arg("normalized") = false,
+           py::arg("seed") = py::none(),
            "Scores a batch in parallel: a list of Evaluation, one per genome. Genomes are in the "
            "gait's units (on the unit box with normalized=True); values outside the bounds are "
-           "projected onto them with a warning.")
+           "projected onto them with a warning. seed: another seed than the evaluator's for the "
+           "randomness of these evaluations (randomized physics).")
       .def("fitnesses", &PyEvaluator::Fitnesses, py::arg("genomes"), py::kw_only(),
            py::arg("generation") = 1, py::arg("first_index") = 0, py::arg("normalized") = false,
+           py::arg("seed") = py::none(),
            "The fitnesses of a batch as a NumPy array (evaluate without the metrics)");
 }

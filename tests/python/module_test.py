@@ -58,6 +58,15 @@ class EvaluatorTest(unittest.TestCase):
         one = evogait.Evaluator(robot="quadruped", settings=TINY, workers=1, seed=3)
         self.assertEqual(list(one.fitnesses(genomes, generation=2)), recorded)
 
+    def test_a_seed_per_call_is_an_evaluator_with_that_seed(self):
+        robust = dict(TINY, **{"fitness.friction": [0.5, 1.5]})
+        ev = evogait.Evaluator(settings=robust, fitness="robust", workers=1, seed=3)
+        other = evogait.Evaluator(settings=robust, fitness="robust", workers=1, seed=4)
+        g = [ev.space.initial]
+        self.assertEqual(ev.fitnesses(g, seed=4)[0], other.fitnesses(g)[0])
+        self.assertNotEqual(ev.fitnesses(g, seed=4)[0], ev.fitnesses(g)[0])
+        self.assertEqual(ev.fitnesses(g, seed=3)[0], ev.fitnesses(g)[0])
+
     def test_an_evaluation_carries_every_metric(self):
         e = self.ev.evaluate([self.ev.space.initial])[0]
         self.assertIsInstance(e.fitness, float)
@@ -139,6 +148,14 @@ class LearnAndStoreTest(unittest.TestCase):
             self.assertEqual(max(i["fitness"] for i in individuals), r["best_fitness"])
             self.assertEqual(set(individuals[0]["genome"]), set(r["best_genome"]))
             self.assertEqual(len(store.generations(1)), runs[0]["generations"])
+            try:
+                import pandas  # noqa: F401 (optional)
+                frame = store.frame(1)
+                self.assertEqual(len(frame), len(individuals))
+                self.assertIn("genome." + next(iter(r["best_genome"])), frame.columns)
+            except ImportError:
+                with self.assertRaisesRegex(ImportError, r"needs pandas"):
+                    store.frame(1)
         self.assertIsNone(evogait.learn(budget=12, settings=TINY, workers=1, db=None)["run_id"])
         with self.assertRaisesRegex(ValueError, r"^budget must be >= 1, got 0$"):
             evogait.learn(budget=0, db=None)
