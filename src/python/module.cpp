@@ -30,6 +30,9 @@ namespace py = pybind11;
 namespace evogait::python {
 namespace {
 
+// A text argument that may be None (the default: the robot's, the run's).
+using Text = std::optional<std::string>;
+
 // JSON as Python objects: dicts, lists, floats, ints, bools, None.
 py::object ToPython(const nlohmann::json& j) {
   switch (j.type()) {
@@ -71,20 +74,20 @@ struct PyEvaluation {
 };
 
 // A configuration as `evogait learn` takes it, `settings` as its --set.
-LearnConfig ConfigOf(const std::string& robot, const std::string& model, const std::string& gait,
-                     const std::string& fitness, const py::dict& settings, int workers,
-                     uint64_t seed) {
+LearnConfig ConfigOf(const Text& robot, const Text& model, const Text& gait, const Text& fitness,
+                     const py::object& settings, int workers, uint64_t seed) {
   LearnConfig c;
-  c.robot = model.empty() && robot.empty() ? "quadruped" : robot;
-  c.model = model;
-  c.gait = gait;
-  c.fitness = fitness;
+  c.model = model.value_or("");
+  c.robot = c.model.empty() && robot.value_or("").empty() ? "quadruped" : robot.value_or("");
+  c.gait = gait.value_or("");
+  c.fitness = fitness.value_or("");
   c.seed = seed;
   CheckWorkers(workers, "workers");
   c.workers = workers;
   // Each setting as --set takes it: the value as JSON text.
   const py::object dumps = py::module_::import("json").attr("dumps");
-  for (const auto& item : settings) {
+  if (settings.is_none()) return c;
+  for (const auto& item : settings.cast<py::dict>()) {
     c.Set(py::str(item.first).cast<std::string>() + "=" + dumps(item.second).cast<std::string>());
   }
   return c;
@@ -97,18 +100,17 @@ py::dict GenomeDict(const std::vector<std::string>& names, const std::vector<dou
 }
 
 // A recorded learn run, as `evogait learn --json` reports it, with its id and database.
-py::dict Learn(const std::string& robot, const std::string& model, const std::string& gait,
-               const std::string& optimizer, const std::string& fitness, int64_t budget,
-               const py::dict& settings, int workers, uint64_t seed, const py::object& db,
-               const std::string& name) {
+py::dict Learn(const Text& robot, const Text& model, const Text& gait, const Text& optimizer,
+               const Text& fitness, int64_t budget, const py::object& settings, int workers,
+               uint64_t seed, const py::object& db, const Text& name) {
   LearnConfig c = ConfigOf(robot, model, gait, fitness, settings, workers, seed);
-  c.optimizer = optimizer;
+  c.optimizer = optimizer.value_or("");
   CheckBudget(budget, "budget");
   c.budget = budget;
   const ResolvedRun run = Resolve(c);
   Recording rec;
   rec.create_db = db.is_none() ? "" : db.cast<std::string>();
-  rec.name = name;
+  rec.name = name.value_or("");
   std::unique_ptr<RunStore> store;
   if (!rec.create_db.empty() && std::filesystem::exists(rec.create_db)) {
     store = std::make_unique<RunStore>(rec.create_db, RunStore::Mode::kExisting);
@@ -195,8 +197,8 @@ class PyStore {
 
 class PyEvaluator {
  public:
-  PyEvaluator(const std::string& robot, const std::string& model, const std::string& gait,
-              const std::string& fitness, const py::dict& settings, int workers, uint64_t seed,
+  PyEvaluator(const Text& robot, const Text& model, const Text& gait, const Text& fitness,
+              const py::object& settings, int workers, uint64_t seed,
               const std::vector<std::string>& mesh_paths) {
     LearnConfig c = ConfigOf(robot, model, gait, fitness, settings, workers, seed);
     c.mesh_paths = mesh_paths;
@@ -314,10 +316,12 @@ PYBIND11_MODULE(evogait, m) {
             e.metrics.contains("mean_speed") ? e.metrics["mean_speed"].cast<double>() : 0.0);
       });
 
-  m.def("learn", &Learn, py::kw_only(), py::arg("robot") = "", py::arg("model") = "",
-        py::arg("gait") = "", py::arg("optimizer") = "", py::arg("fitness") = "",
-        py::arg("budget") = 1800, py::arg("settings") = py::dict(), py::arg("workers") = 0,
-        py::arg("seed") = 1, py::arg("db") = py::str(evogait::kDefaultDbFile), py::arg("name") = "",
+  m.def("learn", &Learn, py::kw_only(), py::arg("robot") = py::none(),
+        py::arg("model") = py::none(), py::arg("gait") = py::none(),
+        py::arg("optimizer") = py::none(), py::arg("fitness") = py::none(),
+        py::arg("budget") = 1800, py::arg("settings") = py::none(), py::arg("workers") = 0,
+        py::arg("seed") = 1, py::arg("db") = py::str(evogait::kDefaultDbFile),
+        py::arg("name") = py::none(),
         "A whole learn run, recorded in `db` (None: not recorded) as `evogait learn` records "
         "it: returns learn --json's summary with run_id, db, best_fitness and best_genome. "
         "Ctrl-C stops it at the end of the generation under way, raising KeyboardInterrupt.");
@@ -350,11 +354,12 @@ PYBIND11_MODULE(evogait, m) {
   py::class_<PyEvaluator>(m, "Evaluator",
                           "A configuration resolved as `evogait learn` resolves it, ready to "
                           "score genomes on `workers` threads (0: one per core)")
-      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,
-                    const py::dict&, int, uint64_t, const std::vector<std::string>&>(),
-           py::kw_only(), py::arg("robot") = "", py::arg("model") = "", py::arg("gait") = "",
-           py::arg("fitness") = "", py::arg("settings") = py::dict(), py::arg("workers") = 0,
-           py::arg("seed") = 1, py::arg("mesh_paths") = std::vector<std::string>{})
+      .def(py::init<const Text&, const Text&, const Text&, const Text&, const py::object&, int,
+                    uint64_t, const std::vector<std::string>&>(),
+           py::kw_only(), py::arg("robot") = py::none(), py::arg("model") = py::none(),
+           py::arg("gait") = py::none(), py::arg("fitness") = py::none(),
+           py::arg("settings") = py::none(), py::arg("workers") = 0, py::arg("seed") = 1,
+           py::arg("mesh_paths") = std::vector<std::string>{})
       .def_property_readonly("space", &PyEvaluator::space,
                              py::return_value_policy::reference_internal)
       .def_property_readonly("robot", &PyEvaluator::robot)

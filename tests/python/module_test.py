@@ -67,6 +67,11 @@ class EvaluatorTest(unittest.TestCase):
         self.assertNotEqual(ev.fitnesses(g, seed=4)[0], ev.fitnesses(g)[0])
         self.assertEqual(ev.fitnesses(g, seed=3)[0], ev.fitnesses(g)[0])
 
+    def test_none_is_the_robots_default(self):
+        ev = evogait.Evaluator(robot="quadruped", gait=None, fitness=None, settings=None,
+                               workers=1)
+        self.assertEqual((ev.gait, ev.fitness), ("oscillator", "distance-stability"))
+
     def test_an_evaluation_carries_every_metric(self):
         e = self.ev.evaluate([self.ev.space.initial])[0]
         self.assertIsInstance(e.fitness, float)
