@@ -237,13 +237,19 @@ class CostOfTransport final : public Fitness {
   nlohmann::json DoSettings() const override { return nlohmann::json::object(); }
 };
 
+// A range [lo, hi] of finite numbers: a multiplier's (friction, mass, gain, torque) with
+// 0 < lo, a delay's (latency) with 0 <= lo.
 std::pair<double, double> ReadRange(SettingsReader& r, const std::string& key, double lo, double hi,
-                                    double min) {
+                                    bool multiplier) {
   std::optional<std::vector<double>> v = r.OptionalRealVector(key);
   if (!v) return {lo, hi};
-  if (v->size() != 2 || !((*v)[0] <= (*v)[1]) || (*v)[0] < min) {
-    r.Fail(key, fmt::format("must be [lo, hi] with {} <= lo <= hi, got {}", min,
-                            nlohmann::json(*v).dump()));
+  const bool ok = v->size() == 2 && std::isfinite((*v)[0]) && std::isfinite((*v)[1]) &&
+                  (*v)[0] <= (*v)[1] && (multiplier ? (*v)[0] > 0 : (*v)[0] >= 0);
+  if (!ok) {
+    r.Fail(key,
+           fmt::format("must be [lo, hi] with {} lo <= hi, got {}", multiplier ? "0 <" : "0 <=",
+                       v->size() == 2 ? fmt::format("[{}, {}]", (*v)[0], (*v)[1])
+                                      : nlohmann::json(*v).dump()));
   }
   return {(*v)[0], (*v)[1]};
 }
@@ -271,16 +277,12 @@ std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::js
     const int64_t m = r.IntAtLeast("episodes", 3, 1);
     const double delta_max = r.RealAbove("delta_max", 4.0, 0);
     Randomization rz;
-    std::tie(rz.friction_lo, rz.friction_hi) = ReadRange(r, "friction", 0.7, 1.3, 0);
-    std::tie(rz.mass_lo, rz.mass_hi) = ReadRange(r, "mass", 0.9, 1.1, 0);
-    std::tie(rz.gain_lo, rz.gain_hi) = ReadRange(r, "gain", 0.8, 1.2, 0);
-    std::tie(rz.latency_lo, rz.latency_hi) = ReadRange(r, "latency", 0.0, 0.02, 0);
+    std::tie(rz.friction_lo, rz.friction_hi) = ReadRange(r, "friction", 0.7, 1.3, true);
+    std::tie(rz.mass_lo, rz.mass_hi) = ReadRange(r, "mass", 0.9, 1.1, true);
+    std::tie(rz.gain_lo, rz.gain_hi) = ReadRange(r, "gain", 0.8, 1.2, true);
+    std::tie(rz.latency_lo, rz.latency_hi) = ReadRange(r, "latency", 0.0, 0.02, false);
     // Off by default (seed 002 randomizes none of it); [0.8, 1] is a battery's sag.
-    std::tie(rz.torque_lo, rz.torque_hi) = ReadRange(r, "torque", 1.0, 1.0, 0);
-    if (rz.torque_lo <= 0) {
-      r.Fail("torque", fmt::format("must be [lo, hi] with 0 < lo <= hi, got [{}, {}]", rz.torque_lo,
-                                   rz.torque_hi));
-    }
+    std::tie(rz.torque_lo, rz.torque_hi) = ReadRange(r, "torque", 1.0, 1.0, true);
     out = std::make_unique<Robust>(static_cast<int>(m), delta_max, realism, rz);
   } else if (name == "tracking") {
     const double speed = r.Real("speed", 0.2);

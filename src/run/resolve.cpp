@@ -199,6 +199,12 @@ ResolvedRun Resolve(const LearnConfig& given, std::shared_ptr<const Robot> robot
   s.task.episode = config.episode;
   if (!config.episode_duration_set && d.episode_s > 0) s.task.episode.duration = d.episode_s;
   CheckEpisode(s.task.episode, config.max_episode, *robot);
+  if (const double late = s.task.fitness->randomization().latency_hi;
+      late > s.task.episode.duration) {
+    throw std::invalid_argument(fmt::format(
+        "fitness.latency: {} s of latency is longer than the episode (episode.duration = {} s)",
+        late, s.task.episode.duration));
+  }
   s.space = StartingSpace(*s.task.gait, *robot);
 
   const OptimizerTraits& traits = FindOptimizer(s.optimizer).traits;

@@ -128,6 +128,8 @@ done <<'CASES'
 2|unknown robot 'quadrupd' (built-in: aibo, brat, darwin, quadruped); did you mean 'quadruped'?|learn --robot quadrupd --db run.db --out new
 2|unknown robot 'quadrupd' (built-in: aibo, brat, darwin, quadruped); did you mean 'quadruped'?|evaluate --stdio --robot quadrupd
 2|evaluate: give --stdio (JSON lines on standard input and output, docs/protocol.md)|evaluate --robot brat
+2|fitness.latency: 100 s of latency is longer than the episode (episode.duration = 5 s)|learn --fitness robust --set fitness.latency=[0,100] --db run.db --out new
+2|robust: setting 'mass' must be [lo, hi] with 0 < lo <= hi, got [0, 1]|learn --fitness robust --set fitness.mass=[0,1] --db run.db --out new
 2|--set: unknown key 'episode.ramps'|evaluate --stdio --set episode.ramps=1
 2|robot 'quadruped' drives its servos with pwm ([hardware]), which cannot take --to dynamixel2|servo export 1 --db run.db --to dynamixel2 -o new.bin
 2|--rate must be in (0, 1000] Hz, got 0|servo export 1 --db run.db --rate 0 -o new.csv

@@ -131,7 +131,20 @@ TEST(FitnessTest, BadNamesAndSettingsAreNamed) {
   EXPECT_EQ(ErrorOf([] {
               MakeFitness("robust", {{"friction", {1.2, 0.8}}});
             }),
-            "robust: setting 'friction' must be [lo, hi] with 0 <= lo <= hi, got [1.2,0.8]");
+            "robust: setting 'friction' must be [lo, hi] with 0 < lo <= hi, got [1.2, 0.8]");
+  // Multipliers are > 0, delays >= 0.
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"mass", {0.0, 1.0}}});
+            }),
+            "robust: setting 'mass' must be [lo, hi] with 0 < lo <= hi, got [0, 1]");
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"latency", {-0.1, 0.0}}});
+            }),
+            "robust: setting 'latency' must be [lo, hi] with 0 <= lo <= hi, got [-0.1, 0]");
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"gain", {1.0}}});
+            }),
+            "robust: setting 'gain' must be [lo, hi] with 0 < lo <= hi, got [1.0]");
   EXPECT_EQ(ErrorOf([] {
               MakeFitness("robust", {{"torque", {0.0, 1.0}}});
             }),
