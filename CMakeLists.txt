@@ -195,6 +195,7 @@ add_library(evogait_bench
   bench/throughput.cpp
   bench/getup_bench.cpp
   bench/hardware_bench.cpp
+  bench/robustness_bench.cpp
 )
 target_include_directories(evogait_bench PUBLIC bench)
 target_link_libraries(evogait_bench PUBLIC evogait PRIVATE Eigen3::Eigen fmt::fmt mujoco::mujoco)
@@ -219,6 +220,7 @@ add_executable(evogait_cli
   src/cli/bench_cmd.cpp
   src/cli/bench_getup_cmd.cpp
   src/cli/bench_hardware_cmd.cpp
+  src/cli/bench_robustness_cmd.cpp
   src/cli/live_cmd.cpp
 )
 set_target_properties(evogait_cli PROPERTIES OUTPUT_NAME evogait)
@@ -256,6 +258,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/optim/micro_ais_test.cpp
     tests/bench/functions_test.cpp
     tests/bench/hardware_bench_test.cpp
+    tests/bench/robustness_bench_test.cpp
     tests/bench/optimizers_bench_test.cpp
     tests/sim/robot_test.cpp
     tests/sim/robot_toml_test.cpp

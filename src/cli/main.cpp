@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   evogait::cli::AddBenchThroughput(*bench, status);
   evogait::cli::AddBenchGetup(*bench, status);
   evogait::cli::AddBenchHardware(*bench, status);
+  evogait::cli::AddBenchRobustness(*bench, status);
 
   evogait::cli::CheckIntegerOptions(app);
   try {

@@ -143,6 +143,9 @@ done <<'CASES'
 2|bench hardware: robot 'aibo' has [hardware] protocol angles: no serial servo line|bench hardware --robot aibo --budget 1
 2|--robot: the robot is --run's; give one or the other|bench hardware --run 1 --db run.db --robot brat
 2|--seconds must be in [0, 3600], got -1|bench hardware --run 1 --db run.db --seconds -1
+2|--worlds must be in [20, 10000], got 5|bench robustness --worlds 5
+2|--friction must be LO,HI (two numbers), got 1 value(s)|bench robustness --friction 1
+2|--nominal-run and --robust-run go together|bench robustness --nominal-run 1 --db run.db
 2|run 2 has no individuals yet|bench hardware --run 2 --db run.db
 2|--baud: must be an integer, got '1e5'|servo play 1 --db run.db --dry-run --baud 1e5
 2|servo emulate: robot 'brat' (ssc32) cannot be driven with dynamixel2|servo emulate --robot brat --to dynamixel2
