@@ -93,6 +93,7 @@ Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed, bool robust,
     c.Set(fmt::format("fitness.mass=[{},{}]", o.mass[0], o.mass[1]));
     c.Set(fmt::format("fitness.gain=[{},{}]", o.gain[0], o.gain[1]));
     c.Set(fmt::format("fitness.latency=[{},{}]", o.latency, o.latency));
+    for (const std::string& s : o.robust_sets) c.Set(s);
   }
   Learned out{Resolve(c), {}, 0, 0, 0};
   if (progress) {
@@ -164,7 +165,10 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
     }
     for (int k = 0; k < 2; ++k) {
       methods.push_back(
-          {{"method", k == 0 ? "nominal" : "robust (worst of M, seed 002 Algorithm 1)"},
+          {{"method", k == 0 ? std::string("nominal")
+                      : o.robust_sets.empty()
+                          ? std::string("robust (worst of M, seed 002 Algorithm 1)")
+                          : fmt::format("robust ({})", fmt::join(o.robust_sets, ", "))},
            {"episodes_per_evaluation",
             evaluations[k] > 0 ? static_cast<double>(episodes[k]) / evaluations[k] : 0.0},
            {"wall_s", wall[k]}});

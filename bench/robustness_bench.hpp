@@ -30,7 +30,8 @@ struct RobustnessBenchOptions {
   // against the same.
   std::array<double, 2> friction{0.5, 1.5}, mass{0.85, 1.15}, gain{0.8, 1.2};
   double latency = 0.05;
-  std::vector<std::string> sets;  // --set for both runs (gait.*, episode.*, optimizer.*)
+  std::vector<std::string> sets;         // --set for both runs (gait.*, episode.*, optimizer.*)
+  std::vector<std::string> robust_sets;  // for the robust run alone (fitness.aggregate=..., M)
 };
 
 // Two recorded gaits to score instead of evolving them: the runs resolved and their best genomes.

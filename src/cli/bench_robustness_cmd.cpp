@@ -63,6 +63,9 @@ void AddBenchRobustness(CLI::App& bench, int& status) {
   cmd->add_option("--latency", o->bench.latency, "Fixed actuation latency, s")
       ->capture_default_str();
   cmd->add_option("--set", o->bench.sets, "key=value settings for both runs (as learn's)");
+  cmd->add_option("--robust-set", o->bench.robust_sets,
+                  "key=value settings for the robust run alone, e.g. fitness.aggregate=quantile "
+                  "or fitness.episodes=5");
   cmd->add_option("--nominal-run", o->nominal_run, "A recorded run to score as the nominal gait");
   cmd->add_option("--robust-run", o->robust_run, "A recorded run to score as the robust gait");
   AddDbOption(*cmd, o->db);

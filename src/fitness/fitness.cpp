@@ -150,26 +150,60 @@ class DistanceStability final : public Fitness {
 };
 
 // seed 002 Algorithm 1: f_i = min(delta_max, delta_i) / (1 + theta_i); the worst of M.
+// How the M episodes' scores become one: Algorithm 1's minimum (seed 002, the default), a
+// lower quantile (linear between order statistics), or mean - k sd (the sample sd).
+struct Aggregate {
+  std::string kind = "min";  // "min", "quantile", "mean-sd"
+  double quantile = 0.25;
+  double k = 1.0;
+};
+
 class Robust final : public Fitness {
  public:
-  Robust(int m, double delta_max, Realism realism, Randomization randomization)
-      : Fitness("robust", m, realism, randomization), delta_max_(delta_max) {}
+  Robust(int m, double delta_max, Realism realism, Randomization randomization, Aggregate aggregate)
+      : Fitness("robust", m, realism, randomization),
+        delta_max_(delta_max),
+        aggregate_(std::move(aggregate)) {}
 
  private:
   double DoScore(const Metrics& m) const override {
     return std::min(delta_max_, m.foot_forward) / (1.0 + m.theta);
   }
+  double DoCombine(std::span<const double> scores) const override {
+    if (aggregate_.kind == "min") return *std::min_element(scores.begin(), scores.end());
+    std::vector<double> v(scores.begin(), scores.end());
+    const double n = static_cast<double>(v.size());
+    if (aggregate_.kind == "quantile") {
+      std::sort(v.begin(), v.end());
+      const double at = aggregate_.quantile * (n - 1);
+      const size_t lo = static_cast<size_t>(std::floor(at));
+      const size_t hi = std::min(v.size() - 1, lo + 1);
+      return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
+    }
+    double mean = 0;
+    for (const double x : v) mean += x / n;
+    double ss = 0;
+    for (const double x : v) ss += (x - mean) * (x - mean);
+    const double sd = v.size() > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
+    return mean - aggregate_.k * sd;
+  }
   nlohmann::json DoSettings() const override {
     const Randomization& r = randomization();
-    return {{"episodes", episodes()},
-            {"delta_max", delta_max_},
-            {"friction", {r.friction_lo, r.friction_hi}},
-            {"mass", {r.mass_lo, r.mass_hi}},
-            {"gain", {r.gain_lo, r.gain_hi}},
-            {"latency", {r.latency_lo, r.latency_hi}},
-            {"torque", {r.torque_lo, r.torque_hi}}};
+    nlohmann::json j = {{"episodes", episodes()},
+                        {"delta_max", delta_max_},
+                        {"friction", {r.friction_lo, r.friction_hi}},
+                        {"mass", {r.mass_lo, r.mass_hi}},
+                        {"gain", {r.gain_lo, r.gain_hi}},
+                        {"latency", {r.latency_lo, r.latency_hi}},
+                        {"torque", {r.torque_lo, r.torque_hi}}};
+    // Written only when chosen, so that the settings of runs with the minimum stay as they were.
+    if (aggregate_.kind != "min") j["aggregate"] = aggregate_.kind;
+    if (aggregate_.kind == "quantile") j["quantile"] = aggregate_.quantile;
+    if (aggregate_.kind == "mean-sd") j["k"] = aggregate_.k;
+    return j;
   }
   double delta_max_;
+  Aggregate aggregate_;
 };
 
 // seed 001 eq. (5): F = 1/T ∫ (Kp |Δx|² + Kd |Δẋ|²) dt against a reference moving straight
@@ -283,7 +317,12 @@ std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::js
     std::tie(rz.latency_lo, rz.latency_hi) = ReadRange(r, "latency", 0.0, 0.02, false);
     // Off by default (seed 002 randomizes none of it); [0.8, 1] is a battery's sag.
     std::tie(rz.torque_lo, rz.torque_hi) = ReadRange(r, "torque", 1.0, 1.0, true);
-    out = std::make_unique<Robust>(static_cast<int>(m), delta_max, realism, rz);
+    Aggregate aggregate;
+    aggregate.kind = r.String("aggregate", "min", {"min", "quantile", "mean-sd"});
+    if (aggregate.kind == "quantile") aggregate.quantile = r.RealIn("quantile", 0.25, 0, 1);
+    if (aggregate.kind == "mean-sd") aggregate.k = r.RealAtLeast("k", 1.0, 0);
+    out =
+        std::make_unique<Robust>(static_cast<int>(m), delta_max, realism, rz, std::move(aggregate));
   } else if (name == "tracking") {
     const double speed = r.Real("speed", 0.2);
     const double kp = r.RealAtLeast("kp", 1.0, 0);

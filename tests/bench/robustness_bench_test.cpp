@@ -46,13 +46,17 @@ TEST(RobustnessBenchTest, TheSameGaitScoresTheSameInTheSameWorlds) {
   EXPECT_EQ(RunRobustnessBench(Tiny(), RecordedPair{&run, &g, &run, &g}, nullptr), r);
 }
 
-// Evolving: the robust run pays M episodes an evaluation, the nominal one.
+// Evolving: the robust run pays M episodes an evaluation, the nominal one; --robust-set
+// reaches the robust run alone.
 TEST(RobustnessBenchTest, EvolvesBothGaitsAndSaysWhatTheRobustOneCost) {
   std::ostringstream progress;
-  const nlohmann::json r = RunRobustnessBench(Tiny(), std::nullopt, &progress);
+  RobustnessBenchOptions o = Tiny();
+  o.robust_sets = {"fitness.episodes=2"};
+  const nlohmann::json r = RunRobustnessBench(o, std::nullopt, &progress);
   ASSERT_EQ(r["methods"].size(), 2u);
   EXPECT_EQ(r["methods"][0]["episodes_per_evaluation"], 1.0);
-  EXPECT_EQ(r["methods"][1]["episodes_per_evaluation"], 3.0);
+  EXPECT_EQ(r["methods"][1]["episodes_per_evaluation"], 2.0);
+  EXPECT_EQ(r["methods"][1]["method"], "robust (fitness.episodes=2)");
   EXPECT_EQ(r["per_seed"].size(), 1u);
   EXPECT_NE(progress.str().find("robust"), std::string::npos);
   std::ostringstream printed;

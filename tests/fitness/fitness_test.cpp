@@ -45,6 +45,28 @@ TEST(FitnessTest, RobustIsTheWorstOfMClampedAtDeltaMax) {
             "robust: Score() got 2 episodes, the function needs 3");
 }
 
+// Beside Algorithm 1's minimum: a lower quantile of the M scores, or mean - k sd; written into
+// the settings only when chosen.
+TEST(FitnessTest, RobustCanAggregateByAQuantileOrMeanMinusKSd) {
+  const std::vector<Metrics> runs = {Walk(1.0, 0), Walk(2.0, 0), Walk(3.0, 0), Walk(4.0, 0)};
+  auto q = MakeFitness("robust", {{"episodes", 4}, {"aggregate", "quantile"}, {"quantile", 0.25}});
+  EXPECT_DOUBLE_EQ(q->Score(runs), 1.75);  // a quarter of the way from the 1st to the 4th
+  EXPECT_EQ(q->settings()["aggregate"], "quantile");
+  auto sd = MakeFitness("robust", {{"episodes", 4}, {"aggregate", "mean-sd"}, {"k", 1.0}});
+  EXPECT_DOUBLE_EQ(sd->Score(runs), 2.5 - std::sqrt(5.0 / 3.0));
+  auto min = MakeFitness("robust", {{"episodes", 4}});
+  EXPECT_DOUBLE_EQ(min->Score(runs), 1.0);
+  EXPECT_FALSE(min->settings().contains("aggregate"));
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"aggregate", "median"}});
+            }),
+            "robust: setting 'aggregate' must be one of min, quantile, mean-sd, got 'median'");
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"aggregate", "quantile"}, {"quantile", 2}});
+            }),
+            "robust: setting 'quantile' must be in [0, 1], got 2");
+}
+
 TEST(FitnessTest, CrawlingShufflingAndSlidingScoreLessThanWalking) {
   auto f = MakeFitness("distance-stability");
   const Metrics walk = Walk(2.0, 0.3);
