@@ -90,9 +90,12 @@ Evaluation Evaluator::Run(Episode& episode, const Genome& genome, int64_t genera
   std::vector<Metrics> runs;
   runs.reserve(fitness.episodes());
   for (int e = 0; e < fitness.episodes(); ++e) {
-    // The evaluation's own stream: (seed, generation, index, episode).
-    Rng rng = Rng::Derive(seed_, {static_cast<uint64_t>(generation), static_cast<uint64_t>(index),
-                                  static_cast<uint64_t>(e)});
+    // The evaluation's own stream: (seed, generation, index, episode); with common random
+    // numbers the generation's, one index no candidate has standing for all of them.
+    const uint64_t who =
+        fitness.randomization().common ? ~uint64_t{0} : static_cast<uint64_t>(index);
+    Rng rng =
+        Rng::Derive(seed_, {static_cast<uint64_t>(generation), who, static_cast<uint64_t>(e)});
     if (e > 0) controller = task_.gait->Controller(*task_.robot, genome);
     runs.push_back(episode.Run(*controller, task_.episode, fitness.randomization(), &rng));
   }

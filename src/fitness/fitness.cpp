@@ -198,6 +198,7 @@ class Robust final : public Fitness {
                         {"torque", {r.torque_lo, r.torque_hi}}};
     // Written only when chosen, so that the settings of runs with the minimum stay as they were.
     if (aggregate_.kind != "min") j["aggregate"] = aggregate_.kind;
+    if (r.common) j["common_worlds"] = true;
     if (aggregate_.kind == "quantile") j["quantile"] = aggregate_.quantile;
     if (aggregate_.kind == "mean-sd") j["k"] = aggregate_.k;
     return j;
@@ -317,6 +318,7 @@ std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::js
     std::tie(rz.latency_lo, rz.latency_hi) = ReadRange(r, "latency", 0.0, 0.02, false);
     // Off by default (seed 002 randomizes none of it); [0.8, 1] is a battery's sag.
     std::tie(rz.torque_lo, rz.torque_hi) = ReadRange(r, "torque", 1.0, 1.0, true);
+    rz.common = r.Bool("common_worlds", false);
     Aggregate aggregate;
     aggregate.kind = r.String("aggregate", "min", {"min", "quantile", "mean-sd"});
     if (aggregate.kind == "quantile") aggregate.quantile = r.RealIn("quantile", 0.25, 0, 1);

@@ -63,6 +63,21 @@ TEST(EvaluatorTest, RobustRandomnessComesFromSeedGenerationAndIndex) {
   EXPECT_NE(c.EvaluateOne(batch[0], 5, 0).metrics.foot_forward, ea[0].metrics.foot_forward);
 }
 
+// Common random numbers: every candidate of a generation meets the same worlds, so the same
+// genome scores the same in any slot; the next generation meets other worlds; the workers
+// still change nothing.
+TEST(EvaluatorTest, CommonWorldsAreTheGenerationsNotTheCandidates) {
+  const Task task = QuadTask("robust", {{"episodes", 3}, {"common_worlds", true}});
+  EXPECT_EQ(task.fitness->settings()["common_worlds"], true);
+  EXPECT_FALSE(QuadTask("robust").fitness->settings().contains("common_worlds"));
+  const std::vector<Genome> batch = Batch(task, 4);
+  Evaluator a(task, 2, 9), b(task, 1, 9);
+  const std::vector<Evaluation> ea = a.Evaluate(batch, 5);
+  ExpectSame(ea, b.Evaluate(batch, 5));
+  EXPECT_EQ(a.EvaluateOne(batch[0], 5, 3).metrics.foot_forward, ea[0].metrics.foot_forward);
+  EXPECT_NE(a.EvaluateOne(batch[0], 6, 0).metrics.foot_forward, ea[0].metrics.foot_forward);
+}
+
 TEST(EvaluatorTest, RefusesBadArguments) {
   Task task = QuadTask("speed");
   try {

@@ -12,6 +12,10 @@ struct Randomization {
   // Multipliers of every servo's stall torque (its forcerange): the supply voltage, as a battery
   // sags. The back-EMF (joint damping) stays, so the no-load speed falls with it.
   double torque_lo = 1.0, torque_hi = 1.0;
+  // Common random numbers: every candidate of a generation meets the same worlds (the draws
+  // depend on the run's seed, the generation and the episode, not on the candidate), so that
+  // the ranking compares gaits, not luck. Off: each candidate draws its own.
+  bool common = false;
   bool active() const;
   bool SagsTorque() const { return torque_lo != 1 || torque_hi != 1; }
 };
