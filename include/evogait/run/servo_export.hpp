@@ -31,7 +31,7 @@ std::string DefaultServoFormat(const Robot& robot);
 struct ServoSamples {
   double dt = 0;      // s between samples: the period over a whole number of samples
   double period = 0;  // s, the gait's cycle
-  std::vector<std::vector<double>> rad;         // one row per sample, Robot::joints() order
+  std::vector<std::vector<double>> rad;  // one row per sample, Robot::joints() order
   // Rows of each part (cycle: one cycle's rows). The ramps are EpisodeSettings::ramp's: the gait
   // in phase, eased in from standing and out again; the cycles start where the ramp in ends.
   size_t ramp_in = 0, cycle = 0, ramp_out = 0;
