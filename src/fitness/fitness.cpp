@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "evogait/core/settings.hpp"
+#include "evogait/core/stats.hpp"
 #include "evogait/core/suggest.hpp"
 
 namespace evogait {
@@ -151,7 +152,7 @@ class DistanceStability final : public Fitness {
 
 // seed 002 Algorithm 1: f_i = min(delta_max, delta_i) / (1 + theta_i); the worst of M.
 // How the M episodes' scores become one: Algorithm 1's minimum (seed 002, the default), a
-// lower quantile (linear between order statistics), or mean - k sd (the sample sd).
+// lower quantile (core Quantile: linear between order statistics), or mean - k sample sd.
 struct Aggregate {
   std::string kind = "min";  // "min", "quantile", "mean-sd"
   double quantile = 0.25;
@@ -170,22 +171,10 @@ class Robust final : public Fitness {
     return std::min(delta_max_, m.foot_forward) / (1.0 + m.theta);
   }
   double DoCombine(std::span<const double> scores) const override {
-    if (aggregate_.kind == "min") return *std::min_element(scores.begin(), scores.end());
-    std::vector<double> v(scores.begin(), scores.end());
-    const double n = static_cast<double>(v.size());
-    if (aggregate_.kind == "quantile") {
-      std::sort(v.begin(), v.end());
-      const double at = aggregate_.quantile * (n - 1);
-      const size_t lo = static_cast<size_t>(std::floor(at));
-      const size_t hi = std::min(v.size() - 1, lo + 1);
-      return v[lo] + (at - static_cast<double>(lo)) * (v[hi] - v[lo]);
-    }
-    double mean = 0;
-    for (const double x : v) mean += x / n;
-    double ss = 0;
-    for (const double x : v) ss += (x - mean) * (x - mean);
-    const double sd = v.size() > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
-    return mean - aggregate_.k * sd;
+    const std::vector<double> v(scores.begin(), scores.end());
+    if (aggregate_.kind == "quantile") return Quantile(v, aggregate_.quantile);
+    if (aggregate_.kind == "mean-sd") return Mean(v) - aggregate_.k * SampleSd(v);
+    return *std::min_element(v.begin(), v.end());
   }
   nlohmann::json DoSettings() const override {
     const Randomization& r = randomization();

@@ -210,10 +210,8 @@ class PyEvaluator {
     space_.lower = s.Lower();
     space_.upper = s.Upper();
     space_.initial = s.Initial();
-    for (size_t i = 0; i < s.dim(); ++i) {
-      space_.safe_lower.push_back(s.SafeLo(i));
-      space_.safe_upper.push_back(s.SafeHi(i));
-    }
+    space_.safe_lower = s.SafeLower();
+    space_.safe_upper = s.SafeUpper();
   }
 
   const Space& space() const { return space_; }
@@ -235,8 +233,7 @@ class PyEvaluator {
         PrepareGenomes(run_->setup.space, genomes, normalized, "genomes", false, &warnings);
     if (!warnings.empty()) {
       const py::object warn = py::module_::import("warnings").attr("warn");
-      for (const std::string& w : warnings)
-        warn(w, py::module_::import("builtins").attr("UserWarning"), 2);
+      for (const std::string& w : warnings) warn(w, py::handle(PyExc_UserWarning), 2);
     }
     // Another seed: an evaluator of its own (one mjData per worker), kept for the next call.
     Evaluator* evaluator = evaluator_.get();

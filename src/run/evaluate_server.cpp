@@ -145,17 +145,12 @@ EvaluateServer::EvaluateServer(const ResolvedRun& run, int workers)
 
 nlohmann::json EvaluateServer::Space() const {
   const SearchSpace& space = run_.setup.space;
-  std::vector<double> safe_lo, safe_hi;
-  for (size_t i = 0; i < space.dim(); ++i) {
-    safe_lo.push_back(space.SafeLo(i));
-    safe_hi.push_back(space.SafeHi(i));
-  }
   return {{"robot", run_.robot().name()},    {"gait", run_.gait()},
           {"fitness", run_.fitness()},       {"seed", run_.setup.seed},
           {"workers", evaluator_.workers()}, {"dim", space.dim()},
           {"names", run_.ParameterNames()},  {"lower", space.Lower()},
           {"upper", space.Upper()},          {"initial", space.Initial()},
-          {"safe_lower", safe_lo},           {"safe_upper", safe_hi}};
+          {"safe_lower", space.SafeLower()}, {"safe_upper", space.SafeUpper()}};
 }
 
 std::vector<Genome> PrepareGenomes(const SearchSpace& space, const std::vector<Genome>& genomes,

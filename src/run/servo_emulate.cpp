@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "evogait/core/stats.hpp"
 #include "evogait/servo/dynamixel2.hpp"
 #include "evogait/servo/ssc32.hpp"
 #include "evogait/sim/episode.hpp"
@@ -30,10 +31,9 @@ using Clock = std::chrono::steady_clock;
 // s of silence after which a Dynamixel gives up on a packet's missing rest.
 constexpr double kPacketTimeout = 0.1;
 
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
+// 0 for no values (no command arrived): a report, not an error.
+double QuantileOr0(const std::vector<double>& v, double q) {
+  return v.empty() ? 0 : Quantile(v, q);
 }
 
 // The servo controller: reads the pseudo-terminal at each control step (waiting for the wall
@@ -75,14 +75,15 @@ class Emulated : public GaitController {
     std::this_thread::sleep_until(
         t0_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s.time)));
     if (stop_ && stop_()) throw EpisodeInterrupted();
-    if (dynamixel_) {
-      for (size_t j = 0; j < servos_.size(); ++j)
-        servos_[j].Set(dynamixel2::kPresentPosition, 4, Ticks(j, s.q[j]));
-    }
     std::vector<Chunk> chunks;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       chunks.swap(chunks_);
+    }
+    // What a Read answers: the joints where they are now (only when something arrived).
+    if (dynamixel_ && !chunks.empty()) {
+      for (size_t j = 0; j < servos_.size(); ++j)
+        servos_[j].Set(dynamixel2::kPresentPosition, 4, Ticks(j, s.q[j]));
     }
     for (const Chunk& c : chunks) {
       last_byte_ = s.time;
@@ -130,11 +131,6 @@ class Emulated : public GaitController {
     report_.arrivals_s.push_back(arrival_);
     ++report_.commands;
   }
-  // The angle a command stands for, through the servo map backwards.
-  double Angle(size_t j, double command) const {
-    const HardwareServo& s = hw_.servos[j];
-    return (std::clamp(command, s.min, s.max) - s.zero) / (s.direction * s.per_rad);
-  }
   // An angle as the servo's position in ticks (a Present Position), within its limits.
   uint32_t Ticks(size_t j, double rad) const {
     return static_cast<uint32_t>(static_cast<int32_t>(std::lround(hw_.Command(j, rad))));
@@ -155,7 +151,7 @@ class Emulated : public GaitController {
     }
     for (const ssc32::Pulse& p : c.pulses) {
       const int j = JointOf(p.channel);
-      if (j >= 0) to_[static_cast<size_t>(j)] = Angle(static_cast<size_t>(j), p.us);
+      if (j >= 0) to_[static_cast<size_t>(j)] = hw_.Angle(static_cast<size_t>(j), p.us);
     }
     since_ = t;
     move_s_ = c.time_ms ? *c.time_ms / 1000.0 : 0;
@@ -165,14 +161,6 @@ class Emulated : public GaitController {
   // written (Write or Sync Write) is followed through the servo's velocity profile.
   void Dynamixel(std::span<const uint8_t> bytes) {
     for (const dynamixel2::ParsedPacket& p : dxl_.Feed(bytes)) {
-      // A Write or Sync Write whose bytes cover Goal Position is a command.
-      const std::vector<uint8_t>& a = p.params;
-      const bool goal =
-          (p.instruction == dynamixel2::kWrite || p.instruction == dynamixel2::kSyncWrite) &&
-          a.size() >= 4 && (a[0] | (a[1] << 8)) <= dynamixel2::kGoalPosition &&
-          (a[0] | (a[1] << 8)) +
-                  (p.instruction == dynamixel2::kWrite ? a.size() - 2 : (a[2] | (a[3] << 8))) >
-              dynamixel2::kGoalPosition;
       bool moved = false;
       for (size_t j = 0; j < servos_.size(); ++j) {
         bool wrote = false;
@@ -180,8 +168,10 @@ class Emulated : public GaitController {
         if (!status.empty() && ::write(fd_, status.data(), status.size()) > 0) {
           ++report_.answered;
         }
-        if (wrote && goal) {
-          goal_[j] = Angle(j, static_cast<int32_t>(servos_[j].Get(dynamixel2::kGoalPosition, 4)));
+        // A write that covers Goal Position is a command.
+        if (wrote && servos_[j].LastWriteCovers(dynamixel2::kGoalPosition)) {
+          goal_[j] =
+              hw_.Angle(j, static_cast<int32_t>(servos_[j].Get(dynamixel2::kGoalPosition, 4)));
           moved = true;
         }
       }
@@ -273,8 +263,8 @@ ScheduleLateness LatenessAgainstSchedule(const std::vector<double>& arrivals_s, 
   const double var = stt - st * st / n;
   if (var > 0) out.drift_ms_per_min = 60 * (stl - st * sl / n) / var;
   out.max_ms = *std::max_element(late.begin(), late.end());
-  out.p50_ms = Percentile(late, 0.5);
-  out.p99_ms = Percentile(late, 0.99);
+  out.p50_ms = QuantileOr0(late, 0.5);
+  out.p99_ms = QuantileOr0(late, 0.99);
   return out;
 }
 
@@ -340,11 +330,11 @@ EmulateReport ServoEmulator::Run(double seconds, const std::function<bool()>& st
   report.speed_mps = m.mean_speed;
   report.fell = m.fell;
   report.seconds = m.duration;
-  const double median = Percentile(controller.intervals_, 0.5);
+  const double median = QuantileOr0(controller.intervals_, 0.5);
   std::vector<double> jitter;
   for (const double i : controller.intervals_) jitter.push_back(std::abs(i - median));
   report.p50_interval_ms = median;
-  report.p99_jitter_ms = Percentile(jitter, 0.99);
+  report.p99_jitter_ms = QuantileOr0(jitter, 0.99);
   return report;
 }
 

@@ -17,9 +17,7 @@ namespace {
 
 // Joint j's angle range on the hardware: its [min, max] commands as angles.
 std::pair<double, double> HardwareRange(const HardwareMap& hw, size_t j) {
-  const HardwareServo& s = hw.servos[j];
-  const double a = (s.min - s.zero) / (s.direction * s.per_rad);
-  const double b = (s.max - s.zero) / (s.direction * s.per_rad);
+  const double a = hw.Angle(j, hw.servos[j].min), b = hw.Angle(j, hw.servos[j].max);
   return {std::min(a, b), std::max(a, b)};
 }
 

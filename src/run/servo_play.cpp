@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "evogait/core/stats.hpp"
 #include "evogait/sim/episode.hpp"
 #include "realtime.hpp"
 
@@ -144,13 +145,9 @@ PlayStats PlayServoRows(
   }
   stats.rows = static_cast<int64_t>(k);
   stats.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::sort(late.begin(), late.end());
-  auto at = [&](double q) {
-    return late[static_cast<size_t>(q * static_cast<double>(late.size() - 1))];
-  };
-  stats.p50_late_ms = at(0.5);
-  stats.p99_late_ms = at(0.99);
-  stats.max_late_ms = late.back();
+  stats.p50_late_ms = Quantile(late, 0.5);
+  stats.p99_late_ms = Quantile(late, 0.99);
+  stats.max_late_ms = *std::max_element(late.begin(), late.end());
   return stats;
 }
 

@@ -179,11 +179,14 @@ uint8_t ServoTable::Write(uint16_t address, std::span<const uint8_t> data) {
   if (data.empty()) return kDataLengthError;
   if (!Writable(address, data.size())) return kAccessError;
   std::copy(data.begin(), data.end(), table_.begin() + address);
+  written_from_ = address;
+  written_to_ = static_cast<uint16_t>(address + data.size());
   return 0;
 }
 
 std::vector<uint8_t> ServoTable::Handle(const ParsedPacket& p, bool* wrote) {
   if (wrote) *wrote = false;
+  written_from_ = written_to_ = 0;
   const std::vector<uint8_t>& a = p.params;
   auto u16 = [&](size_t i) { return static_cast<uint16_t>(a[i] | (a[i + 1] << 8)); };
   if (p.instruction == kSyncWrite) {

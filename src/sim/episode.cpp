@@ -250,9 +250,7 @@ struct Episode::Impl {
       }
       if (quantize) {
         const HardwareMap& hw = robot.hardware();
-        const HardwareServo& servo = hw.servos[i];
-        const double unit = std::clamp(std::round(hw.Command(i, target)), servo.min, servo.max);
-        target = (unit - servo.zero) / (servo.direction * servo.per_rad);
+        target = hw.Angle(i, std::round(hw.Command(i, target)));
       }
       commanded[i] = target;
       row[i] = target;
@@ -368,6 +366,9 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   const int ring_rows = static_cast<int>((delay + max_offset + substeps - 1) / substeps) + 1 +
                         (settings.interpolate ? 1 : 0);
   s.ring.resize(static_cast<size_t>(ring_rows) * n);
+  // Without interpolation, sequential updates or a delay off the control step, what the servos
+  // hold changes only at a control step's first physics step.
+  const bool every_physics_step = settings.interpolate || max_offset > 0 || delay % substeps != 0;
 
   Metrics out;
   out.foot_contact_share.assign(robot.feet().size(), 0.0);
@@ -458,7 +459,9 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
 
     bool bad = false;
     for (int sub = 0; sub < substeps && !bad; ++sub) {
-      s.Apply(k * substeps + sub, substeps, delay, ring_rows, settings.interpolate, robot, d);
+      if (sub == 0 || every_physics_step) {
+        s.Apply(k * substeps + sub, substeps, delay, ring_rows, settings.interpolate, robot, d);
+      }
       mj_step(m, d);
       s.metrics.AddPhysicsStep(m, d);
       bad = Warned(d, t + (sub + 1) * ts, &out);

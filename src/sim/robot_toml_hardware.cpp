@@ -71,6 +71,11 @@ double HardwareMap::Command(size_t j, double rad, bool* clamped) const {
   return c;
 }
 
+double HardwareMap::Angle(size_t j, double command) const {
+  const HardwareServo& s = servos.at(j);
+  return (std::clamp(command, s.min, s.max) - s.zero) / (s.direction * s.per_rad);
+}
+
 namespace sim {
 
 HardwareMap ReadHardware(const toml::table& root, const TomlReader& r,

@@ -104,6 +104,18 @@ Genome SearchSpace::Upper() const {
   return x;
 }
 
+Genome SearchSpace::SafeLower() const {
+  Genome x(dim());
+  for (size_t i = 0; i < dim(); ++i) x[i] = SafeLo(i);
+  return x;
+}
+
+Genome SearchSpace::SafeUpper() const {
+  Genome x(dim());
+  for (size_t i = 0; i < dim(); ++i) x[i] = SafeHi(i);
+  return x;
+}
+
 double SearchSpace::SafeLo(size_t i) const {
   return parameters_[i].safe_lo.value_or(parameters_[i].lo);
 }

@@ -94,11 +94,16 @@ class ServoTable {
   // `size` bytes (1, 2 or 4) at `address`, little-endian.
   uint32_t Get(uint16_t address, int size) const;
   void Set(uint16_t address, int size, uint32_t value);
+  // Whether the last Handle() wrote bytes that include `address` (a goal, a profile).
+  bool LastWriteCovers(uint16_t address) const {
+    return address >= written_from_ && address < written_to_;
+  }
 
  private:
   uint8_t Write(uint16_t address, std::span<const uint8_t> data);
   uint8_t id_;
   std::vector<uint8_t> table_;
+  uint16_t written_from_ = 0, written_to_ = 0;  // the last Handle()'s write, [from, to)
 };
 
 // The Goal Positions of a Sync Write's parameters (address 116, 4 bytes each), by ID. Throws

@@ -161,6 +161,9 @@ struct HardwareMap {
   // Joint `j`'s command for angle `rad`, clamped into its [min, max]; `clamped` (when given)
   // is set when the clamp changed it.
   double Command(size_t j, double rad, bool* clamped = nullptr) const;
+  // The angle joint `j`'s command stands for (the map backwards), the command first clamped
+  // into [min, max].
+  double Angle(size_t j, double command) const;
 };
 // The protocols [hardware] knows, and for each the command range, the channels and the serial
 // rates it allows (the SSC-32 manual's bauds, Dynamixel's).

@@ -66,6 +66,9 @@ class SearchSpace {
   Genome Upper() const;
   double SafeLo(size_t i) const;
   double SafeHi(size_t i) const;
+  // Every parameter's SafeLo / SafeHi.
+  Genome SafeLower() const;
+  Genome SafeUpper() const;
 
   // True when x has dim() finite entries, each inside [lo, hi].
   bool Contains(const Genome& x) const;
