@@ -120,6 +120,7 @@ add_library(evogait
   src/eval/learn.cpp
   src/eval/live.cpp
   src/eval/stand.cpp
+  src/eval/mpi.cpp
   src/store/sqlite.cpp
   src/store/store.cpp
   src/store/write.cpp
@@ -138,6 +139,7 @@ add_library(evogait
   src/run/servo_play.cpp
   src/run/evaluate_server.cpp
   src/run/servo_emulate.cpp
+  src/run/mpi_run.cpp
   src/report/report.cpp
   src/report/video.cpp
   ${EVOGAIT_VIEWER_CPP}
@@ -151,6 +153,24 @@ target_precompile_headers(evogait PRIVATE ${EVOGAIT_PCH})
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco Eigen3::Eigen
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus SQLite::SQLite3
                               OpenGL::EGL tinyxml2::tinyxml2)
+# MPI (OpenMPI: libopenmpi-dev, openmpi-bin) for `--mpi`, built whenever it is found; without
+# it `--mpi` says so.
+option(EVOGAIT_WITH_MPI "Build the MPI evaluator when MPI is found" ON)
+set(EVOGAIT_PC_MPI "")
+set(EVOGAIT_CONFIG_MPI "")
+if(EVOGAIT_WITH_MPI AND NOT EVOGAIT_FUZZ)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    target_link_libraries(evogait PRIVATE MPI::MPI_CXX)
+    set_source_files_properties(src/eval/mpi.cpp PROPERTIES COMPILE_DEFINITIONS EVOGAIT_MPI
+                                SKIP_PRECOMPILE_HEADERS ON)
+    find_program(EVOGAIT_MPIEXEC NAMES mpirun mpiexec)
+    set(EVOGAIT_PC_MPI " ompi-cxx")
+    set(EVOGAIT_CONFIG_MPI "find_dependency(MPI COMPONENTS CXX)")
+  else()
+    message(STATUS "evogait: MPI not found (Debian: libopenmpi-dev): --mpi is not available")
+  endif()
+endif()
 # Built-in robots are found under the source tree's robots/ unless EVOGAIT_DATA points
 # elsewhere.
 # Installed (cmake --install), they are under share/evogait, where the library looks when the
@@ -282,6 +302,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/robots/robots_test.cpp
     tests/fitness/fitness_test.cpp
     tests/eval/evaluator_test.cpp
+    tests/eval/mpi_test.cpp
     tests/eval/learn_test.cpp
     tests/eval/stand_test.cpp
     tests/store/store_test.cpp
@@ -291,6 +312,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/run/task_test.cpp
     tests/run/config_test.cpp
     tests/run/resolve_test.cpp
+    tests/run/mpi_run_test.cpp
     tests/run/outputs_test.cpp
     tests/run/servo_export_test.cpp
     tests/run/servo_play_test.cpp
@@ -346,6 +368,12 @@ if(EVOGAIT_BUILD_TESTS)
                    ${CMAKE_CURRENT_SOURCE_DIR} $<$<TARGET_EXISTS:evogait_python>:${Python_EXECUTABLE}>)
   # The longest test: started first, so that the others run beside it.
   set_tests_properties(install PROPERTIES COST 1000)
+  # --mpi under mpirun: every layout bit-identical to threads, hung and dead ranks, sweeps, bad
+  # input.
+  if(EVOGAIT_MPIEXEC)
+    add_test(NAME cli_mpi
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/mpi_test.sh $<TARGET_FILE:evogait_cli>)
+  endif()
   # evogait evaluate --stdio from a shell pipe and a Python client.
   add_test(NAME cli_evaluate
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/evaluate_test.sh $<TARGET_FILE:evogait_cli>)

@@ -25,6 +25,7 @@
 #include "evogait/report/report.hpp"
 #include "evogait/report/video.hpp"
 #include "evogait/run/from_run.hpp"
+#include "evogait/run/mpi_run.hpp"
 #include "evogait/run/outputs.hpp"
 #include "evogait/run/task.hpp"
 
@@ -246,11 +247,72 @@ void CheckOutFolder(const std::string& dir) {
   }
 }
 
+mpi::Settings MpiOptions::Settings(int workers) const {
+  mpi::Settings s;
+  s.workers = workers;
+  s.work_on_root = !no_work_on_root;
+  s.timeout_s = timeout_s;
+  return s;
+}
+
+void AddMpiOptions(CLI::App& cmd, MpiOptions& o) {
+  cmd.add_flag("--mpi", o.enabled,
+               "Spread the evaluations over MPI ranks (mpirun -np N evogait ... --mpi, or srun): "
+               "rank 0 runs the optimizer and writes the database and outputs, every rank "
+               "evaluates on --workers threads; the same results as threads, bit for bit");
+  cmd.add_flag("--mpi-no-work-on-root", o.no_work_on_root,
+               "With --mpi: rank 0 only hands out work and records (its core stays free)");
+  cmd.add_option("--mpi-timeout", o.timeout_s,
+                 "With --mpi: seconds a rank holding work may stay silent before rank 0 takes it "
+                 "as hung and aborts the job (live ranks report every second)")
+      ->capture_default_str();
+}
+
+std::unique_ptr<mpi::World> StartMpi(const MpiOptions& o) {
+  if (!o.enabled) {
+    if (o.no_work_on_root) throw std::invalid_argument("--mpi-no-work-on-root needs --mpi");
+    return nullptr;
+  }
+  if (!(o.timeout_s > 0)) {
+    throw std::invalid_argument(fmt::format("--mpi-timeout must be > 0 s, got {}", o.timeout_s));
+  }
+  return std::make_unique<mpi::World>("--mpi");
+}
+
+bool QuietRank(int argc, char** argv) {
+  bool with_mpi = false;
+  for (int i = 1; i < argc; ++i) with_mpi = with_mpi || std::string_view(argv[i]) == "--mpi";
+  if (!with_mpi) return false;
+  for (const char* v : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"}) {
+    if (const char* r = std::getenv(v)) return std::string_view(r) != "0";
+  }
+  return false;
+}
+
 RunRecord LearnWithProgress(const ResolvedRun& run, Recording& recording,
-                            const LearnCheckpoint* resume) {
+                            const LearnCheckpoint* resume, mpi::World* world,
+                            const mpi::Settings* mpi_settings) {
   const bool tty = isatty(fileno(stderr));
   LearnHooks hooks;
   hooks.resume = resume;
+  std::unique_ptr<mpi::Evaluator> mpi_evaluator;
+  if (world) {
+    if (run.setup.live.enabled) {
+      throw std::invalid_argument("--mpi: a live run has one robot; it runs without MPI");
+    }
+    ShareRun(*world, run, mpi_settings->workers);
+    mpi_evaluator =
+        std::make_unique<mpi::Evaluator>(*world, run.setup.task, run.setup.seed, *mpi_settings);
+    mpi_evaluator->set_interrupt([] { return SignalGuard::requested(); });
+    hooks.evaluate = [&](const std::vector<Genome>& genomes, int64_t generation) {
+      return mpi_evaluator->Evaluate(genomes, generation);
+    };
+    std::cerr << fmt::format(
+        "mpi: {} ranks x {}{}\n", world->size(),
+        mpi_settings->workers == 0 ? std::string("one thread per core")
+                                   : fmt::format("{} threads", mpi_settings->workers),
+        mpi_settings->work_on_root ? "" : "; rank 0 hands out and records only");
+  }
   hooks.progress = [&](const GenerationStats& g) {
     const double eta = EstimatedSecondsLeft(g, run.setup);
     const std::string line = fmt::format(

@@ -4,12 +4,14 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "evogait/eval/mpi.hpp"
 #include "evogait/run/config.hpp"
 #include "evogait/run/recorded.hpp"
 #include "evogait/run/recording.hpp"
@@ -78,7 +80,23 @@ std::unique_ptr<RunStore> OpenExistingStore(const RecordingOptions& o);
 // per generation otherwise); Ctrl-C (SIGINT) or SIGTERM ends it at once, at its last complete
 // generation (the generation under way is abandoned), with stop reason "Interrupted".
 RunRecord LearnWithProgress(const ResolvedRun& run, Recording& recording,
-                            const LearnCheckpoint* resume = nullptr);
+                            const LearnCheckpoint* resume = nullptr, mpi::World* world = nullptr,
+                            const mpi::Settings* mpi = nullptr);
+
+// --mpi, --mpi-no-work-on-root, --mpi-timeout (learn, resume, sweep).
+struct MpiOptions {
+  bool enabled = false;
+  bool no_work_on_root = false;
+  double timeout_s = 60;
+  mpi::Settings Settings(int workers) const;
+};
+void AddMpiOptions(CLI::App& cmd, MpiOptions& o);
+// The MPI world of a command given --mpi (null without it): every rank calls it first thing.
+// Throws std::invalid_argument when evogait was built without MPI or not started by mpirun.
+std::unique_ptr<mpi::World> StartMpi(const MpiOptions& o);
+// True for a rank other than 0 of a --mpi command: it prints nothing of bad input and exits 0
+// (rank 0 says it once and exits 2 for the job). Read from the launcher's environment.
+bool QuietRank(int argc, char** argv);
 
 // The closing lines on stderr, the outputs in `out` (best.json, gait_cycle.csv,
 // generations.csv, run.json, report.html and with `video` best.mp4), and with `json` the

@@ -12,6 +12,7 @@
 #include "common.hpp"
 #include "evogait/report/video.hpp"
 #include "evogait/run/from_run.hpp"
+#include "evogait/run/mpi_run.hpp"
 
 namespace evogait::cli {
 
@@ -19,6 +20,7 @@ void AddLearn(CLI::App& app, int& status) {
   struct Options {
     ConfigOptions config;
     RecordingOptions rec;
+    MpiOptions mpi;
     std::string init_from;
     bool json = false;
     bool video = false;
@@ -32,6 +34,7 @@ void AddLearn(CLI::App& app, int& status) {
       "resume RUN, bit-identical.");
   AddConfigOptions(*cmd, o->config, "Evaluations");
   AddRecordingOptions(*cmd, o->rec);
+  AddMpiOptions(*cmd, o->mpi);
   cmd->add_option("--init-from", o->init_from,
                   "A recorded run (in --db) whose best individual this run starts from: CMA-ES's "
                   "mean, the GA's first individual; its robot and gait unless given");
@@ -40,6 +43,15 @@ void AddLearn(CLI::App& app, int& status) {
   cmd->add_flag("--video", o->video,
                 "Also render the best individual into best.mp4 in --out (needs ffmpeg and EGL)");
   cmd->callback([o, &status] {
+    // Under MPI the other ranks only evaluate what rank 0 resolves and hands out.
+    const std::unique_ptr<mpi::World> world = StartMpi(o->mpi);
+    if (world && !world->root()) {
+      // Rank 0 reports the job's status; an early non-zero exit here would make mpirun
+      // kill rank 0 before it says why.
+      ServeRun(*world);
+      status = 0;
+      return;
+    }
     LearnConfig config = o->config.Build();
     CheckOutFolder(o->rec.out);
     std::unique_ptr<RunStore> store = OpenExistingStore(o->rec);
@@ -70,8 +82,10 @@ void AddLearn(CLI::App& app, int& status) {
     rec.store = store.get();
     rec.create_db = o->rec.no_db ? "" : o->rec.db;
     rec.name = o->rec.name;
-    const RunRecord record = LearnWithProgress(run, rec);
+    const mpi::Settings mpi = o->mpi.Settings(config.workers);
+    const RunRecord record = LearnWithProgress(run, rec, nullptr, world.get(), &mpi);
     status = FinishLearning(record, run, rec, o->rec.out, o->json, o->video);
+    if (world) world->Finish(status);
   });
 }
 

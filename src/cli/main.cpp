@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
   evogait::cli::AddBenchRobustness(*bench, status);
 
   evogait::cli::CheckIntegerOptions(app);
+  // The other ranks of an MPI job would repeat rank 0's line about bad input, and exiting
+  // non-zero before rank 0 makes mpirun kill it before it says why: rank 0 reports for the job.
+  const bool quiet = evogait::cli::QuietRank(argc, argv);
   try {
     evogait::cli::CheckWords(app, argc, argv);
     app.parse(argc, argv);
@@ -62,9 +65,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (quiet) return 0;
     std::cerr << "evogait: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
+    if (quiet) return 0;
     std::cerr << "evogait: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {

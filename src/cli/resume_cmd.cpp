@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "evogait/run/mpi_run.hpp"
 
 namespace evogait::cli {
 
@@ -17,6 +18,7 @@ void AddResume(CLI::App& app, int& status) {
     std::string run, db = kDefaultDbFile, out = "evogait-out";
     int workers = 0;
     bool json = false;
+    MpiOptions mpi;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -32,7 +34,16 @@ void AddResume(CLI::App& app, int& status) {
                   "it)");
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print the same JSON object as evogait learn --json at the end");
+  AddMpiOptions(*cmd, o->mpi);
   cmd->callback([o, cmd, &status] {
+    const std::unique_ptr<mpi::World> world = StartMpi(o->mpi);
+    if (world && !world->root()) {
+      // Rank 0 reports the job's status; an early non-zero exit here would make mpirun
+      // kill rank 0 before it says why.
+      ServeRun(*world);
+      status = 0;
+      return;
+    }
     const int64_t id = RunStore::ParseRunId(o->run);
     RunStore store(o->db, RunStore::Mode::kExisting);
     const RunRecord recorded = store.Load(id);
@@ -43,6 +54,7 @@ void AddResume(CLI::App& app, int& status) {
                                recorded.stop_reason);
       if (o->json) std::cout << recorded.summary.dump(2) << "\n";
       status = 0;
+      if (world) world->Finish(status);
       return;
     }
     LearnConfig config = LearnConfig::FromJson(recorded.config);
@@ -59,8 +71,10 @@ void AddResume(CLI::App& app, int& status) {
     Recording rec;
     rec.store = &store;
     rec.run_id = id;
-    const RunRecord record = LearnWithProgress(run, rec, &checkpoint);
+    const mpi::Settings mpi = o->mpi.Settings(config.workers);
+    const RunRecord record = LearnWithProgress(run, rec, &checkpoint, world.get(), &mpi);
     status = FinishLearning(record, run, rec, o->out, o->json);
+    if (world) world->Finish(status);
   });
 }
 

@@ -122,7 +122,11 @@ void AddSweep(CLI::App& app, int& status) {
     }
     if (name.empty()) name = fmt::format("sweep{}", sweep_id);
     // Each run with the progress line and Ctrl-C of learn.
-    const SweepOutcome done = RunSweep(*store, sweep_id, points, name, LearnWithProgress,
+    const SweepLearner learn = [](const ResolvedRun& run, Recording& rec,
+                                  const LearnCheckpoint* resume) {
+      return LearnWithProgress(run, rec, resume);
+    };
+    const SweepOutcome done = RunSweep(*store, sweep_id, points, name, learn,
                                        [](const std::string& line) { std::cerr << line << "\n"; });
     status = 0;
     if (done.interrupted) {

@@ -120,8 +120,12 @@ void Evaluator::set_interrupt(const std::function<bool()>& interrupt) {
   for (const std::unique_ptr<Episode>& e : pool_->episodes) e->set_interrupt(interrupt);
 }
 
-Evaluation Evaluator::EvaluateOne(const Genome& genome, int64_t generation, int64_t index) {
-  Evaluation e = Run(*pool_->episodes[0], genome, generation, index);
+Evaluation Evaluator::EvaluateOne(const Genome& genome, int64_t generation, int64_t index,
+                                  int worker) {
+  if (worker < 0 || worker >= workers_) {
+    throw std::invalid_argument(fmt::format("worker must be in [0, {}), got {}", workers_, worker));
+  }
+  Evaluation e = Run(*pool_->episodes[worker], genome, generation, index);
   episodes_run_ += e.episodes;
   return e;
 }

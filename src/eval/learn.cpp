@@ -43,8 +43,9 @@ LearnResult Learn(const LearnSetup& setup, const LearnHooks& hooks) {
   std::unique_ptr<LiveSession> live;
   std::unique_ptr<Evaluator> evaluator;
   if (setup.live.enabled) {
+    if (hooks.evaluate) throw std::invalid_argument("a live run evaluates on its one robot");
     live = std::make_unique<LiveSession>(setup.task, setup.live);
-  } else {
+  } else if (!hooks.evaluate) {
     evaluator = std::make_unique<Evaluator>(setup.task, setup.workers, setup.seed);
   }
   // A stop request also ends the episodes under way: the generation they belong to is
@@ -93,8 +94,9 @@ LearnResult Learn(const LearnSetup& setup, const LearnHooks& hooks) {
     for (const Genome& g : asked) genomes.push_back(space.Denormalize(g));
     std::vector<Evaluation> evals;
     try {
-      evals =
-          live ? live->Evaluate(genomes) : evaluator->Evaluate(genomes, optimizer->generation());
+      evals = live        ? live->Evaluate(genomes)
+              : evaluator ? evaluator->Evaluate(genomes, optimizer->generation())
+                          : hooks.evaluate(genomes, optimizer->generation());
     } catch (const EpisodeInterrupted&) {
       stop.push_back("Interrupted");
       break;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <string>
 
+#include "../test_util.hpp"
 #include "evogait/fitness/fitness.hpp"
 #include "evogait/gait/gait.hpp"
 #include "evogait/optim/registry.hpp"
@@ -43,6 +44,30 @@ TEST(LearnTest, ATinyRunIsTheSameOnOneAndTwoWorkers) {
   EXPECT_EQ(a.log.back().evaluations, a.evaluations);
   EXPECT_EQ(a.log.back().best_fitness, a.best.fitness);
   EXPECT_EQ(a.log.back().best_speed_mps, a.best.metrics.mean_speed);
+}
+
+// LearnHooks::evaluate (the MPI layer's way in) replaces the loop's own pool: an evaluator
+// that answers the same gives the same run.
+TEST(LearnTest, AnOutsideEvaluatorGivesTheSameRun) {
+  const LearnSetup setup = Tiny(1);
+  Evaluator outside(setup.task, 2, setup.seed);
+  std::vector<int64_t> generations;
+  LearnHooks hooks;
+  hooks.evaluate = [&](const std::vector<Genome>& genomes, int64_t generation) {
+    generations.push_back(generation);
+    return outside.Evaluate(genomes, generation);
+  };
+  const LearnResult a = Learn(setup);
+  const LearnResult b = Learn(setup, hooks);
+  EXPECT_EQ(a.best.fitness, b.best.fitness);
+  EXPECT_EQ(a.best_genome, b.best_genome);
+  EXPECT_EQ(a.episodes, b.episodes);
+  ASSERT_EQ(generations.size(), b.log.size());
+  EXPECT_EQ(generations.front(), 0);
+
+  LearnSetup live = setup;
+  live.live.enabled = true;
+  EXPECT_EQ(test::ErrorOf([&] { Learn(live, hooks); }), "a live run evaluates on its one robot");
 }
 
 // Everything a run's generations produced, captured from LearnHooks::record.

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -49,15 +51,17 @@ class Evaluator {
   // genomes[k] is index first_index + k of its generation: a batch can be the middle of one.
   std::vector<Evaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation,
                                    int64_t first_index = 0);
-  // One evaluation on the calling thread (replay, tests).
-  Evaluation EvaluateOne(const Genome& genome, int64_t generation, int64_t index);
+  // One evaluation on the calling thread with worker `worker`'s Episode (replay, tests, and
+  // the MPI layer's own threads): safe to call from several threads at once for distinct
+  // workers, not beside Evaluate(). Throws std::invalid_argument for a worker out of range.
+  Evaluation EvaluateOne(const Genome& genome, int64_t generation, int64_t index, int worker = 0);
 
   // Every worker's Episode::set_interrupt: Evaluate then throws EpisodeInterrupted once the
   // check answers true, whatever the episodes' length.
   void set_interrupt(const std::function<bool()>& interrupt);
 
   int workers() const { return workers_; }
-  int64_t episodes_run() const { return episodes_run_; }
+  int64_t episodes_run() const { return episodes_run_.load(); }
   const Task& task() const { return task_; }
 
  private:
@@ -67,7 +71,7 @@ class Evaluator {
   Task task_;
   int workers_;
   uint64_t seed_;
-  int64_t episodes_run_ = 0;
+  std::atomic<int64_t> episodes_run_{0};
   std::unique_ptr<Pool> pool_;
 };
 

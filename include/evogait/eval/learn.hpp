@@ -88,6 +88,10 @@ struct LearnHooks {
   // Checked after every generation and within every episode (by the thread running it); true
   // stops the run with "Interrupted" at its last complete generation.
   std::function<bool()> interrupted;
+  // Evaluates each generation instead of the loop's own thread pool (the MPI layer,
+  // eval/mpi.hpp): the same results for the same (seed, generation, index), and
+  // EpisodeInterrupted when `interrupted` answers true. Not for a live run.
+  std::function<std::vector<Evaluation>(const std::vector<Genome>&, int64_t generation)> evaluate;
   // Continue from this checkpoint instead of starting afresh: the same genomes, fitness and
   // best as the run never interrupted, bit for bit (wall time aside; the time limit counts the
   // accumulated wall time, so where it fires is not reproducible).

@@ -1,0 +1,681 @@
+// Evaluations over MPI ranks. Rank 0 hands out genomes as ranks ask for them and collects whole
+// evaluations; only the main thread of a rank calls MPI (MPI_THREAD_FUNNELED), its worker
+// threads only simulate.
+#include "evogait/eval/mpi.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <stdexcept>
+
+#ifdef EVOGAIT_MPI
+#include <mpi.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+#endif
+
+namespace evogait::mpi {
+
+bool Launched() {
+  // OpenMPI's mpirun, PMIx (srun --mpi=pmix, mpirun 4.x), PMI-1/2 (srun, MPICH's hydra).
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (std::getenv(v)) return true;
+  }
+  return false;
+}
+
+void CheckSettings(const Settings& s) {
+  if (s.workers < 0) {
+    throw std::invalid_argument(fmt::format("--workers must be >= 0, got {}", s.workers));
+  }
+  if (!(s.timeout_s > 0)) {
+    throw std::invalid_argument(fmt::format("--mpi-timeout must be > 0 s, got {}", s.timeout_s));
+  }
+}
+
+#ifndef EVOGAIT_MPI
+
+bool Built() { return false; }
+
+World::World(const std::string& what) {
+  throw std::invalid_argument(fmt::format(
+      "{}: this evogait was built without MPI (install libopenmpi-dev and openmpi-bin, then "
+      "configure again)",
+      what));
+}
+World::~World() = default;
+std::string World::Share(const std::string&) { throw std::logic_error("no MPI"); }
+std::vector<std::string> World::Gather(const std::string&) { throw std::logic_error("no MPI"); }
+int World::Finish(int) { throw std::logic_error("no MPI"); }
+void World::Abort(const std::string& message, int status) {
+  std::cerr << message << "\n";
+  std::exit(status);
+}
+struct Evaluator::Impl {};
+Evaluator::Evaluator(World&, Task, uint64_t, const Settings&) { throw std::logic_error("no MPI"); }
+Evaluator::~Evaluator() = default;
+std::vector<Evaluation> Evaluator::Evaluate(const std::vector<Genome>&, int64_t, int64_t) {
+  throw std::logic_error("no MPI");
+}
+void Evaluator::set_interrupt(const std::function<bool()>&) {}
+int Serve(World&, const Task&, uint64_t, const Settings&) { throw std::logic_error("no MPI"); }
+
+#else
+
+bool Built() { return true; }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::microseconds;
+
+// How long rank 0 waits for a rank to finish its last episode when told to stop.
+constexpr double kFinishS = 120;
+
+enum Tag : int { kSetup = 1, kReady = 2, kWork = 3, kUpdate = 4, kStop = 5, kBye = 6 };
+
+// Sleeps between tests of a wait: briefly first (an answer is usually on its way), then longer,
+// at most 0.5 ms, so that an idle rank costs its node's workers next to nothing.
+class Backoff {
+ public:
+  void Reset() { next_ = microseconds(5); }
+  microseconds Next() {
+    const microseconds d = next_;
+    next_ = std::min(next_ * 2, microseconds(500));
+    return d;
+  }
+  void Sleep() { std::this_thread::sleep_for(Next()); }
+
+ private:
+  microseconds next_{5};
+};
+
+double SecondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+bool Probe(int source, int tag, MPI_Status* status) {
+  int flag = 0;
+  MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, status);
+  return flag != 0;
+}
+
+std::string Receive(const MPI_Status& probed) {
+  int count = 0;
+  MPI_Get_count(&probed, MPI_BYTE, &count);
+  std::string bytes(static_cast<size_t>(count), '\0');
+  MPI_Recv(bytes.data(), count, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  return bytes;
+}
+
+// A send that does not spin while a large message waits for its receiver.
+void Send(const std::string& bytes, int dest, int tag) {
+  MPI_Request request;
+  MPI_Isend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD,
+            &request);
+  Backoff backoff;
+  for (;;) {
+    int done = 0;
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return;
+    backoff.Sleep();
+  }
+}
+
+// Little-endian bytes are all MPI carries here: every rank runs this same build.
+class Writer {
+ public:
+  template <typename T>
+  void Put(T v) {
+    const size_t at = bytes_.size();
+    bytes_.resize(at + sizeof(T));
+    std::memcpy(bytes_.data() + at, &v, sizeof(T));
+  }
+  void PutString(const std::string& s) {
+    Put<uint64_t>(s.size());
+    bytes_ += s;
+  }
+  void PutDoubles(const std::vector<double>& v) {
+    Put<uint64_t>(v.size());
+    const size_t at = bytes_.size();
+    bytes_.resize(at + v.size() * sizeof(double));
+    if (!v.empty()) std::memcpy(bytes_.data() + at, v.data(), v.size() * sizeof(double));
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
+  template <typename T>
+  T Get() {
+    Need(sizeof(T));
+    T v;
+    std::memcpy(&v, bytes_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+    return v;
+  }
+  std::string GetString() {
+    const auto n = Get<uint64_t>();
+    Need(n);
+    std::string s = bytes_.substr(at_, n);
+    at_ += n;
+    return s;
+  }
+  std::vector<double> GetDoubles() {
+    const auto n = Get<uint64_t>();
+    Need(n * sizeof(double));
+    std::vector<double> v(n);
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(double));
+    at_ += n * sizeof(double);
+    return v;
+  }
+
+ private:
+  void Need(size_t n) const {
+    if (bytes_.size() - at_ < n) throw std::runtime_error("mpi: a message ended early");
+  }
+  const std::string& bytes_;
+  size_t at_ = 0;
+};
+
+// An evaluation as it travels: the run store's JSON of it (exact doubles in MessagePack) and
+// the tracking moments, which that JSON leaves out.
+std::string EncodeEvaluation(const Evaluation& e) {
+  nlohmann::json j = e;
+  const TrackingMoments& t = e.metrics.tracking;
+  j["tracking"] = {t.time, t.tt, t.xt, t.xx, t.yy, t.zz, t.vx, t.vxvx, t.vyvy, t.vzvz};
+  const std::vector<uint8_t> packed = nlohmann::json::to_msgpack(j);
+  return std::string(packed.begin(), packed.end());
+}
+
+Evaluation DecodeEvaluation(const std::string& bytes) {
+  const nlohmann::json j = nlohmann::json::from_msgpack(bytes);
+  Evaluation e = j.get<Evaluation>();
+  const std::vector<double> t = j.at("tracking").get<std::vector<double> >();
+  if (t.size() != 10) throw std::runtime_error("mpi: an evaluation's tracking moments are short");
+  e.metrics.tracking = {t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8], t[9]};
+  return e;
+}
+
+struct Job {
+  uint64_t batch = 0;
+  int64_t generation = 0, index = 0;
+  Genome genome;
+};
+struct Done {
+  uint64_t batch = 0;
+  int64_t index = 0;
+  bool ok = true;
+  Evaluation evaluation;
+  std::string error;  // !ok: what went wrong
+};
+
+// A rank's worker threads, each with its own Episode of one evogait::Evaluator: they take jobs
+// from a queue and leave results for the main thread, the only one that talks MPI.
+class Threads {
+ public:
+  Threads(evogait::Evaluator& evaluator) : evaluator_(evaluator) {
+    for (int w = 0; w < evaluator.workers(); ++w) threads_.emplace_back([this, w] { Loop(w); });
+  }
+  ~Threads() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+      jobs_.clear();
+    }
+    job_cv_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+  int size() const { return static_cast<int>(threads_.size()); }
+  void Push(Job job) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      jobs_.push_back(std::move(job));
+      ++held_;
+    }
+    job_cv_.notify_one();
+  }
+  // Jobs queued or running.
+  int held() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return held_;
+  }
+  // Moves the finished results into `out`; waits up to `wait` for one when there is none yet.
+  void Collect(std::vector<Done>* out, microseconds wait) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (done_.empty() && wait.count() > 0) {
+      done_cv_.wait_for(lock, wait, [&] { return !done_.empty(); });
+    }
+    for (Done& d : done_) out->push_back(std::move(d));
+    done_.clear();
+  }
+
+ private:
+  void Loop(int w) {
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        job_cv_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
+        if (stopping_) return;
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+      Done d;
+      d.batch = job.batch;
+      d.index = job.index;
+      try {
+        d.evaluation = evaluator_.EvaluateOne(job.genome, job.generation, job.index, w);
+      } catch (const EpisodeInterrupted&) {
+        d.ok = false;
+        d.error = "interrupted";
+      } catch (const std::exception& e) {
+        d.ok = false;
+        d.error = e.what();
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_.push_back(std::move(d));
+        --held_;
+      }
+      done_cv_.notify_all();
+    }
+  }
+
+  evogait::Evaluator& evaluator_;
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable job_cv_, done_cv_;
+  std::deque<Job> jobs_;
+  std::vector<Done> done_;
+  int held_ = 0;
+  bool stopping_ = false;
+};
+
+// What a rank other than 0 tells rank 0 after its threads finished something, or every second
+// while it holds work: its thread count, how many more genomes it takes, its results.
+std::string EncodeUpdate(int threads, int want, const std::vector<Done>& done) {
+  Writer w;
+  w.Put<int32_t>(threads);
+  w.Put<int32_t>(want);
+  w.Put<uint32_t>(static_cast<uint32_t>(done.size()));
+  for (const Done& d : done) {
+    w.Put<uint64_t>(d.batch);
+    w.Put<int64_t>(d.index);
+    w.Put<uint8_t>(d.ok ? 1 : 0);
+    w.PutString(d.ok ? EncodeEvaluation(d.evaluation) : d.error);
+  }
+  return std::move(w.bytes());
+}
+
+}  // namespace
+
+World::World(const std::string& what) {
+  if (!Launched()) {
+    throw std::invalid_argument(fmt::format(
+        "{}: this evogait was not started by an MPI launcher; run it as mpirun -np N evogait ... "
+        "{} (or srun under Slurm)",
+        what, what));
+  }
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (initialized) throw std::logic_error("mpi::World: MPI is already initialized");
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+}
+
+World::~World() {
+  if (!finished_) {
+    if (root()) {
+      try {
+        Finish(2);
+      } catch (...) {
+        MPI_Abort(MPI_COMM_WORLD, 2);
+      }
+    } else {
+      // A rank leaving on its own (its error is on standard error already) would leave rank 0
+      // waiting for it.
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+  }
+  MPI_Finalize();
+}
+
+void World::Abort(const std::string& message, int status) {
+  std::cerr << message << std::endl;
+  MPI_Abort(MPI_COMM_WORLD, status);
+  std::_Exit(status);
+}
+
+std::string World::Share(const std::string& bytes) {
+  if (root()) {
+    for (int r = 1; r < size_; ++r) Send(bytes, r, kSetup);
+    return bytes;
+  }
+  Backoff backoff;
+  MPI_Status st;
+  for (;;) {
+    if (Probe(0, MPI_ANY_TAG, &st)) {
+      const std::string word = Receive(st);
+      if (st.MPI_TAG == kSetup) return word;
+      if (st.MPI_TAG != kStop) continue;
+      Send("", 0, kBye);
+      finished_ = true;
+      throw Stopped(Reader(word).Get<int32_t>());
+    }
+    backoff.Sleep();
+  }
+}
+
+std::vector<std::string> World::Gather(const std::string& bytes) {
+  if (!root()) {
+    Send(bytes, 0, kReady);
+    return {};
+  }
+  std::vector<std::string> all(static_cast<size_t>(size_));
+  all[0] = bytes;
+  const Clock::time_point start = Clock::now();
+  Backoff backoff;
+  MPI_Status st;
+  for (int r = 1; r < size_; ++r) {
+    while (!Probe(r, kReady, &st)) {
+      if (SecondsSince(start) > 600) {
+        Abort(fmt::format("mpi: rank {} did not load the robot within 600 s; aborting the job", r));
+      }
+      backoff.Sleep();
+    }
+    all[static_cast<size_t>(r)] = Receive(st);
+  }
+  return all;
+}
+
+int World::Finish(int status) {
+  if (finished_) throw std::logic_error("mpi::World::Finish called twice");
+  finished_ = true;
+  if (!root()) {
+    Backoff backoff;
+    MPI_Status st;
+    for (;;) {
+      // One probe for any message: a second probe could be the one that sees the stop.
+      if (Probe(0, MPI_ANY_TAG, &st)) {
+        const std::string word = Receive(st);
+        // Anything else rank 0 still sent (work for a batch nobody waits for) is dropped.
+        if (st.MPI_TAG != kStop) continue;
+        const auto s = Reader(word).Get<int32_t>();
+        Send("", 0, kBye);
+        return s;
+      }
+      backoff.Sleep();
+    }
+  }
+  Writer w;
+  w.Put<int32_t>(status);
+  for (int r = 1; r < size_; ++r) Send(w.bytes(), r, kStop);
+  // Each rank answers once its threads are done; what it sent before is read and dropped.
+  std::vector<bool> bye(static_cast<size_t>(size_), false);
+  int left = size_ - 1;
+  const Clock::time_point start = Clock::now();
+  Backoff backoff;
+  MPI_Status st;
+  while (left > 0) {
+    if (Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, &st)) {
+      Receive(st);
+      if (st.MPI_TAG == kBye && !bye[static_cast<size_t>(st.MPI_SOURCE)]) {
+        bye[static_cast<size_t>(st.MPI_SOURCE)] = true;
+        --left;
+      }
+      backoff.Reset();
+      continue;
+    }
+    if (SecondsSince(start) > kFinishS) {
+      for (int r = 1; r < size_; ++r) {
+        if (!bye[static_cast<size_t>(r)]) {
+          Abort(fmt::format("mpi: rank {} did not finish within {:g} s; aborting the job", r,
+                            kFinishS));
+        }
+      }
+    }
+    backoff.Sleep();
+  }
+  return status;
+}
+
+struct Evaluator::Impl {
+  World& world;
+  Settings settings;
+  evogait::Evaluator local_evaluator;
+  std::unique_ptr<Threads> local;  // null: rank 0 does not evaluate
+  std::function<bool()> interrupt;
+  uint64_t batch = 0;
+  // Per rank (index 0 unused): threads it reported, genomes it asked for and has not been
+  // given, genomes it holds, when it was last heard from.
+  std::vector<int> threads, wants, held;
+  std::vector<Clock::time_point> heard;
+
+  Impl(World& w, Task task, uint64_t seed, const Settings& s)
+      : world(w),
+        settings(s),
+        local_evaluator(std::move(task), s.work_on_root ? s.workers : 1, seed),
+        threads(static_cast<size_t>(w.size()), 0),
+        wants(static_cast<size_t>(w.size()), 0),
+        held(static_cast<size_t>(w.size()), 0),
+        heard(static_cast<size_t>(w.size()), Clock::now()) {
+    if (s.work_on_root) local = std::make_unique<Threads>(local_evaluator);
+  }
+
+  void SendWork(int r, const std::vector<Genome>& genomes, int64_t generation, int64_t first_index,
+                const std::vector<size_t>& items) {
+    Writer w;
+    w.Put<uint64_t>(batch);
+    w.Put<int64_t>(generation);
+    w.Put<uint32_t>(static_cast<uint32_t>(items.size()));
+    for (size_t i : items) {
+      w.Put<int64_t>(first_index + static_cast<int64_t>(i));
+      w.PutDoubles(genomes[i]);
+    }
+    world.bytes_sent_ += static_cast<int64_t>(w.bytes().size());
+    Send(w.bytes(), r, kWork);
+  }
+
+  std::vector<Evaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation,
+                                   int64_t first_index) {
+    ++batch;
+    const size_t n = genomes.size();
+    std::vector<Evaluation> results(n);
+    std::vector<bool> have(n, false);
+    size_t next = 0, received = 0;
+    auto take = [&](int rank, Done& d) {
+      if (!d.ok) {
+        if (d.error == "interrupted") throw EpisodeInterrupted();
+        throw std::runtime_error(rank == 0 ? d.error : fmt::format("rank {}: {}", rank, d.error));
+      }
+      if (d.batch != batch) return;  // a batch abandoned by an interrupt
+      const size_t i = static_cast<size_t>(d.index - first_index);
+      if (i >= n || have[i]) throw std::runtime_error("mpi: an evaluation came back twice");
+      results[i] = std::move(d.evaluation);
+      have[i] = true;
+      ++received;
+    };
+    Backoff backoff;
+    std::vector<Done> done;
+    while (received < n) {
+      bool progress = false;
+      MPI_Status st;
+      while (Probe(MPI_ANY_SOURCE, kUpdate, &st)) {
+        progress = true;
+        const int r = st.MPI_SOURCE;
+        const std::string bytes = Receive(st);
+        world.bytes_received_ += static_cast<int64_t>(bytes.size());
+        heard[static_cast<size_t>(r)] = Clock::now();
+        Reader in(bytes);
+        threads[static_cast<size_t>(r)] = in.Get<int32_t>();
+        wants[static_cast<size_t>(r)] += in.Get<int32_t>();
+        const auto count = in.Get<uint32_t>();
+        for (uint32_t k = 0; k < count; ++k) {
+          Done d;
+          d.batch = in.Get<uint64_t>();
+          d.index = in.Get<int64_t>();
+          d.ok = in.Get<uint8_t>() != 0;
+          const std::string payload = in.GetString();
+          if (d.ok) {
+            d.evaluation = DecodeEvaluation(payload);
+          } else {
+            d.error = payload;
+          }
+          --held[static_cast<size_t>(r)];
+          take(r, d);
+        }
+      }
+      // Hand out what is left: at most two genomes a message, and one genome beyond a rank's
+      // threads (waiting there while its threads finish) only while the batch has more left
+      // than there are threads to run it, so that no rank sits idle at the batch's end while
+      // another still holds a queue.
+      int all_threads = local ? local->size() : 0;
+      for (int r = 1; r < world.size(); ++r) all_threads += threads[static_cast<size_t>(r)];
+      auto may_take = [&](int held_now, int own_threads) {
+        return held_now < own_threads ||
+               (held_now == own_threads && static_cast<int>(n - next) > all_threads);
+      };
+      for (int r = 1; r < world.size() && next < n; ++r) {
+        const size_t ru = static_cast<size_t>(r);
+        std::vector<size_t> items;
+        while (items.size() < 2 && wants[ru] > 0 && next < n && may_take(held[ru], threads[ru])) {
+          items.push_back(next++);
+          --wants[ru];
+          ++held[ru];
+        }
+        if (!items.empty()) {
+          if (held[ru] == static_cast<int>(items.size())) heard[ru] = Clock::now();
+          SendWork(r, genomes, generation, first_index, items);
+          progress = true;
+        }
+      }
+      if (local) {
+        while (next < n && may_take(local->held(), local->size())) {
+          local->Push({batch, generation, first_index + static_cast<int64_t>(next), genomes[next]});
+          ++next;
+          progress = true;
+        }
+      }
+      if (progress) backoff.Reset();
+      done.clear();
+      if (local) {
+        local->Collect(&done, progress ? microseconds(0) : backoff.Next());
+      } else if (!progress) {
+        backoff.Sleep();
+      }
+      for (Done& d : done) take(0, d);
+      if (interrupt && interrupt()) throw EpisodeInterrupted();
+      for (int r = 1; r < world.size(); ++r) {
+        const size_t ru = static_cast<size_t>(r);
+        if (held[ru] > 0 && SecondsSince(heard[ru]) > settings.timeout_s) {
+          world.Abort(fmt::format(
+              "mpi: rank {} sent nothing for {:g} s while evaluating generation {} "
+              "(--mpi-timeout): aborting the job; evogait resume continues the run from its "
+              "last complete generation",
+              r, settings.timeout_s, generation));
+        }
+      }
+    }
+    return results;
+  }
+};
+
+Evaluator::Evaluator(World& world, Task task, uint64_t seed, const Settings& settings) {
+  CheckSettings(settings);
+  if (!world.root()) throw std::invalid_argument("mpi::Evaluator runs on rank 0");
+  if (world.size() == 1 && !settings.work_on_root) {
+    throw std::invalid_argument(
+        "--mpi-no-work-on-root: with one rank nobody would evaluate; start more ranks");
+  }
+  impl_ = std::make_unique<Impl>(world, std::move(task), seed, settings);
+  total_workers_ = impl_->local ? impl_->local->size() : 0;
+}
+
+Evaluator::~Evaluator() = default;
+
+std::vector<Evaluation> Evaluator::Evaluate(const std::vector<Genome>& genomes, int64_t generation,
+                                            int64_t first_index) {
+  if (first_index < 0) {
+    throw std::invalid_argument(fmt::format("first_index must be >= 0, got {}", first_index));
+  }
+  return impl_->Evaluate(genomes, generation, first_index);
+}
+
+void Evaluator::set_interrupt(const std::function<bool()>& interrupt) {
+  impl_->interrupt = interrupt;
+  impl_->local_evaluator.set_interrupt(interrupt);
+}
+
+int Serve(World& world, const Task& task, uint64_t seed, const Settings& settings) {
+  CheckSettings(settings);
+  if (world.root()) throw std::invalid_argument("mpi::Serve runs on the ranks other than 0");
+  evogait::Evaluator evaluator(task, settings.workers, seed);
+  std::atomic<bool> stopping{false};
+  evaluator.set_interrupt([&stopping] { return stopping.load(); });
+  Threads threads(evaluator);
+  const int n_threads = threads.size();
+  // Enough to keep every thread busy and one genome waiting, so that a thread finishing finds
+  // its next one here rather than after a round trip.
+  Send(EncodeUpdate(n_threads, n_threads + 1, {}), 0, kUpdate);
+  Clock::time_point last_sent = Clock::now();
+  Backoff backoff;
+  std::vector<Done> done;
+  MPI_Status st;
+  for (;;) {
+    bool progress = false;
+    while (Probe(0, MPI_ANY_TAG, &st)) {
+      const std::string bytes = Receive(st);
+      if (st.MPI_TAG == kStop) {
+        const int status = Reader(bytes).Get<int32_t>();
+        stopping = true;  // the running episodes end at their next step
+        Send("", 0, kBye);
+        world.finished_ = true;
+        return status;
+      }
+      if (st.MPI_TAG != kWork) continue;
+      progress = true;
+      Reader in(bytes);
+      const auto batch = in.Get<uint64_t>();
+      const auto generation = in.Get<int64_t>();
+      const auto count = in.Get<uint32_t>();
+      for (uint32_t k = 0; k < count; ++k) {
+        Job job;
+        job.batch = batch;
+        job.generation = generation;
+        job.index = in.Get<int64_t>();
+        job.genome = in.GetDoubles();
+        threads.Push(std::move(job));
+      }
+    }
+    if (progress) backoff.Reset();
+    done.clear();
+    threads.Collect(&done, progress ? microseconds(0) : backoff.Next());
+    const bool heartbeat = threads.held() > 0 && SecondsSince(last_sent) > 1.0;
+    if (!done.empty() || heartbeat) {
+      Send(EncodeUpdate(n_threads, static_cast<int>(done.size()), done), 0, kUpdate);
+      last_sent = Clock::now();
+      backoff.Reset();
+    }
+  }
+}
+
+#endif  // EVOGAIT_MPI
+
+}  // namespace evogait::mpi
