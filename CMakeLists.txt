@@ -215,6 +215,7 @@ add_library(evogait_bench
   bench/throughput.cpp
   bench/getup_bench.cpp
   bench/hardware_bench.cpp
+  bench/mpi_bench.cpp
   bench/robustness_bench.cpp
 )
 target_include_directories(evogait_bench PUBLIC bench)
@@ -240,6 +241,7 @@ add_executable(evogait_cli
   src/cli/bench_cmd.cpp
   src/cli/bench_getup_cmd.cpp
   src/cli/bench_hardware_cmd.cpp
+  src/cli/bench_mpi_cmd.cpp
   src/cli/bench_robustness_cmd.cpp
   src/cli/live_cmd.cpp
 )

@@ -26,6 +26,7 @@ void AddBenchThroughput(CLI::App& bench, int& status);
 void AddBenchGetup(CLI::App& bench, int& status);
 void AddBenchHardware(CLI::App& bench, int& status);
 void AddBenchRobustness(CLI::App& bench, int& status);
+void AddBenchMpi(CLI::App& bench, int& status);
 void AddLive(CLI::App& app, int& status);
 void AddStand(CLI::App& app, int& status);
 void AddRobot(CLI::App& app, int& status);

@@ -43,13 +43,15 @@ int main(int argc, char** argv) {
   evogait::cli::AddRobot(app, status);
   evogait::cli::AddLive(app, status);
   evogait::cli::AddServo(app, status);
-  CLI::App* bench = app.add_subcommand("bench", "Measured figures: optimizers, throughput, getup");
+  CLI::App* bench = app.add_subcommand(
+      "bench", "Measured figures: optimizers, throughput, getup, hardware, robustness, mpi");
   bench->require_subcommand(1);
   evogait::cli::AddBenchOptimizers(*bench, status);
   evogait::cli::AddBenchThroughput(*bench, status);
   evogait::cli::AddBenchGetup(*bench, status);
   evogait::cli::AddBenchHardware(*bench, status);
   evogait::cli::AddBenchRobustness(*bench, status);
+  evogait::cli::AddBenchMpi(*bench, status);
 
   evogait::cli::CheckIntegerOptions(app);
   // The other ranks of an MPI job would repeat rank 0's line about bad input, and exiting

@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "evogait/run/mpi_run.hpp"
 #include "evogait/run/sweep.hpp"
 
 namespace evogait::cli {
@@ -54,6 +55,7 @@ void AddSweep(CLI::App& app, int& status) {
     std::string db = kDefaultDbFile;
     int repeats = 1;
     bool json = false;
+    MpiOptions mpi;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -68,19 +70,38 @@ void AddSweep(CLI::App& app, int& status) {
       "(gait.KEY, fitness.KEY, episode.KEY). Every combination is checked before anything runs. "
       "An interrupted sweep continues with evogait sweep --resume ID: finished runs are kept, "
       "a run cut short resumes from its last generation (bit-identical), the rest run. Then: "
-      "evogait table --sweep ID.");
+      "evogait table --sweep ID. With --mpi (mpirun -np N evogait sweep ... --mpi, or srun) "
+      "the runs spread over the ranks, one run per rank at a time with --workers threads "
+      "inside; rank 0 hands them out in order and writes the one database.");
   cmd->add_option("--grid", o->grid, "KEY=V1,V2,...: one axis of the grid (repeatable)");
   cmd->add_option("--repeats", o->repeats, "Runs per combination, seeds --seed, --seed + 1, ...")
       ->capture_default_str();
-  cmd->add_option("--resume", o->resume,
-                  "Continue sweep ID (only --db, --workers and --json go with it)");
+  cmd->add_option(
+      "--resume", o->resume,
+      "Continue sweep ID (only --db, --workers, --json and the --mpi options go with it)");
   cmd->add_option("--name", o->name, "The sweep's name (its runs are NAME plus their settings)");
   AddConfigOptions(*cmd, o->config, "Evaluations per run");
   AddDbOption(*cmd, o->db);
   cmd->add_flag("--json", o->json,
                 "Print {\"sweep_id\", \"runs\": [{\"run_id\", the grid's settings, \"seed\", "
                 "\"best_fitness\", ...}]} at the end; progress goes to stderr");
+  AddMpiOptions(*cmd, o->mpi);
   cmd->callback([o, cmd, &status] {
+    const std::unique_ptr<mpi::World> world = StartMpi(o->mpi);
+    if (world && !world->root()) {
+      // Rank 0 reports the job's status (see learn).
+      ServeSweep(*world);
+      status = 0;
+      return;
+    }
+    if (world && o->mpi.no_work_on_root) {
+      throw std::invalid_argument(
+          "--mpi-no-work-on-root: a sweep's rank 0 only hands out runs and records them anyway");
+    }
+    if (world && world->size() < 2) {
+      throw std::invalid_argument(
+          "--mpi: a sweep needs at least 2 ranks (rank 0 hands the runs out and records them)");
+    }
     auto given = [cmd](const char* name) { return cmd->count(name) > 0; };
     std::unique_ptr<RunStore> store;
     int64_t sweep_id = 0;
@@ -91,7 +112,8 @@ void AddSweep(CLI::App& app, int& status) {
                                 "--seed", "--set", "--config"}) {
         if (given(other)) {
           throw std::invalid_argument(fmt::format(
-              "--resume takes only --db, --workers and --json (the sweep keeps its settings), "
+              "--resume takes only --db, --workers, --json and the --mpi options (the sweep "
+              "keeps its settings), "
               "got {}",
               other));
         }
@@ -126,8 +148,10 @@ void AddSweep(CLI::App& app, int& status) {
                                   const LearnCheckpoint* resume) {
       return LearnWithProgress(run, rec, resume);
     };
-    const SweepOutcome done = RunSweep(*store, sweep_id, points, name, learn,
-                                       [](const std::string& line) { std::cerr << line << "\n"; });
+    auto say = [](const std::string& line) { std::cerr << line << "\n"; };
+    const SweepOutcome done =
+        world ? RunSweepMpi(*world, *store, sweep_id, points, name, o->mpi.timeout_s, say)
+              : RunSweep(*store, sweep_id, points, name, learn, say);
     status = 0;
     if (done.interrupted) {
       std::cerr << fmt::format("interrupted: continue with evogait sweep --resume {} --db {}\n",
@@ -138,6 +162,7 @@ void AddSweep(CLI::App& app, int& status) {
                                sweep_id, store->path());
     }
     if (o->json) std::cout << SweepJson(*store, sweep_id, points, done.run_ids).dump(2) << "\n";
+    if (world) world->Finish(status);
   });
 }
 

@@ -11,6 +11,7 @@
 
 #ifdef EVOGAIT_MPI
 #include <mpi.h>
+#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -20,6 +21,8 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
+
+#include "mpi_internal.hpp"
 #endif
 
 namespace evogait::mpi {
@@ -55,6 +58,8 @@ World::~World() = default;
 std::string World::Share(const std::string&) { throw std::logic_error("no MPI"); }
 std::vector<std::string> World::Gather(const std::string&) { throw std::logic_error("no MPI"); }
 int World::Finish(int) { throw std::logic_error("no MPI"); }
+void World::Post(int, int, const std::string&) { throw std::logic_error("no MPI"); }
+std::optional<World::Message> World::Next(int, double) { throw std::logic_error("no MPI"); }
 void World::Abort(const std::string& message, int status) {
   std::cerr << message << "\n";
   std::exit(status);
@@ -75,6 +80,11 @@ bool Built() { return true; }
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using internal::Done;
+using internal::Job;
+using internal::Reader;
+using internal::Threads;
+using internal::Writer;
 using std::chrono::microseconds;
 
 // How long rank 0 waits for a rank to finish its last episode when told to stop.
@@ -101,6 +111,20 @@ class Backoff {
 double SecondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
+
+// Adds the time of its scope to `total`: what packing, sending, receiving and unpacking
+// messages costs, as World::message_s() reports it.
+class Timed {
+ public:
+  explicit Timed(double& total) : total_(total), start_(Clock::now()) {}
+  ~Timed() { total_ += SecondsSince(start_); }
+  Timed(const Timed&) = delete;
+  Timed& operator=(const Timed&) = delete;
+
+ private:
+  double& total_;
+  Clock::time_point start_;
+};
 
 bool Probe(int source, int tag, MPI_Status* status) {
   int flag = 0;
@@ -131,185 +155,28 @@ void Send(const std::string& bytes, int dest, int tag) {
   }
 }
 
-// Little-endian bytes are all MPI carries here: every rank runs this same build.
-class Writer {
- public:
-  template <typename T>
-  void Put(T v) {
-    const size_t at = bytes_.size();
-    bytes_.resize(at + sizeof(T));
-    std::memcpy(bytes_.data() + at, &v, sizeof(T));
-  }
-  void PutString(const std::string& s) {
-    Put<uint64_t>(s.size());
-    bytes_ += s;
-  }
-  void PutDoubles(const std::vector<double>& v) {
-    Put<uint64_t>(v.size());
-    const size_t at = bytes_.size();
-    bytes_.resize(at + v.size() * sizeof(double));
-    if (!v.empty()) std::memcpy(bytes_.data() + at, v.data(), v.size() * sizeof(double));
-  }
-  std::string& bytes() { return bytes_; }
-
- private:
-  std::string bytes_;
-};
-
-class Reader {
- public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
-  template <typename T>
-  T Get() {
-    Need(sizeof(T));
-    T v;
-    std::memcpy(&v, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return v;
-  }
-  std::string GetString() {
-    const auto n = Get<uint64_t>();
-    Need(n);
-    std::string s = bytes_.substr(at_, n);
-    at_ += n;
-    return s;
-  }
-  std::vector<double> GetDoubles() {
-    const auto n = Get<uint64_t>();
-    Need(n * sizeof(double));
-    std::vector<double> v(n);
-    if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(double));
-    at_ += n * sizeof(double);
-    return v;
-  }
-
- private:
-  void Need(size_t n) const {
-    if (bytes_.size() - at_ < n) throw std::runtime_error("mpi: a message ended early");
-  }
-  const std::string& bytes_;
-  size_t at_ = 0;
-};
-
-// An evaluation as it travels: the run store's JSON of it (exact doubles in MessagePack) and
-// the tracking moments, which that JSON leaves out.
-std::string EncodeEvaluation(const Evaluation& e) {
-  nlohmann::json j = e;
-  const TrackingMoments& t = e.metrics.tracking;
-  j["tracking"] = {t.time, t.tt, t.xt, t.xx, t.yy, t.zz, t.vx, t.vxvx, t.vyvy, t.vzvz};
-  const std::vector<uint8_t> packed = nlohmann::json::to_msgpack(j);
-  return std::string(packed.begin(), packed.end());
-}
-
-Evaluation DecodeEvaluation(const std::string& bytes) {
-  const nlohmann::json j = nlohmann::json::from_msgpack(bytes);
-  Evaluation e = j.get<Evaluation>();
-  const std::vector<double> t = j.at("tracking").get<std::vector<double> >();
-  if (t.size() != 10) throw std::runtime_error("mpi: an evaluation's tracking moments are short");
-  e.metrics.tracking = {t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8], t[9]};
-  return e;
-}
-
-struct Job {
-  uint64_t batch = 0;
-  int64_t generation = 0, index = 0;
-  Genome genome;
-};
-struct Done {
-  uint64_t batch = 0;
-  int64_t index = 0;
-  bool ok = true;
-  Evaluation evaluation;
-  std::string error;  // !ok: what went wrong
-};
-
-// A rank's worker threads, each with its own Episode of one evogait::Evaluator: they take jobs
-// from a queue and leave results for the main thread, the only one that talks MPI.
-class Threads {
- public:
-  Threads(evogait::Evaluator& evaluator) : evaluator_(evaluator) {
-    for (int w = 0; w < evaluator.workers(); ++w) threads_.emplace_back([this, w] { Loop(w); });
-  }
-  ~Threads() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-      jobs_.clear();
-    }
-    job_cv_.notify_all();
-    for (std::thread& t : threads_) t.join();
-  }
-
-  int size() const { return static_cast<int>(threads_.size()); }
-  void Push(Job job) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      jobs_.push_back(std::move(job));
-      ++held_;
-    }
-    job_cv_.notify_one();
-  }
-  // Jobs queued or running.
-  int held() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return held_;
-  }
-  // Moves the finished results into `out`; waits up to `wait` for one when there is none yet.
-  void Collect(std::vector<Done>* out, microseconds wait) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (done_.empty() && wait.count() > 0) {
-      done_cv_.wait_for(lock, wait, [&] { return !done_.empty(); });
-    }
-    for (Done& d : done_) out->push_back(std::move(d));
-    done_.clear();
-  }
-
- private:
-  void Loop(int w) {
-    for (;;) {
-      Job job;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        job_cv_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
-        if (stopping_) return;
-        job = std::move(jobs_.front());
-        jobs_.pop_front();
-      }
-      Done d;
-      d.batch = job.batch;
-      d.index = job.index;
-      try {
-        d.evaluation = evaluator_.EvaluateOne(job.genome, job.generation, job.index, w);
-      } catch (const EpisodeInterrupted&) {
-        d.ok = false;
-        d.error = "interrupted";
-      } catch (const std::exception& e) {
-        d.ok = false;
-        d.error = e.what();
-      }
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        done_.push_back(std::move(d));
-        --held_;
-      }
-      done_cv_.notify_all();
-    }
-  }
-
-  evogait::Evaluator& evaluator_;
-  std::vector<std::thread> threads_;
-  std::mutex mutex_;
-  std::condition_variable job_cv_, done_cv_;
-  std::deque<Job> jobs_;
-  std::vector<Done> done_;
-  int held_ = 0;
-  bool stopping_ = false;
-};
-
 // What a rank other than 0 tells rank 0 after its threads finished something, or every second
 // while it holds work: its thread count, how many more genomes it takes, its results.
-std::string EncodeUpdate(int threads, int want, const std::vector<Done>& done) {
+// The cores this process may run on: mpirun binds each rank to one core by default, which a
+// rank of several threads must be told not to (--bind-to none).
+int AllowedCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return 0;
+  return CPU_COUNT(&set);
+}
+
+std::string CoresWarning(int rank, int threads, int cores) {
+  return fmt::format(
+      "mpi: warning: rank {} runs {} threads on {} core{} it is bound to: start mpirun with "
+      "--bind-to none (or --map-by slot:PE={}), srun with --cpus-per-task={}",
+      rank, threads, cores, cores == 1 ? "" : "s", threads, threads);
+}
+
+std::string EncodeUpdate(int threads, int want, const std::vector<Done>& done, double message_s) {
   Writer w;
+  w.Put<double>(message_s);
+  w.Put<int32_t>(AllowedCores());
   w.Put<int32_t>(threads);
   w.Put<int32_t>(want);
   w.Put<uint32_t>(static_cast<uint32_t>(done.size()));
@@ -317,7 +184,7 @@ std::string EncodeUpdate(int threads, int want, const std::vector<Done>& done) {
     w.Put<uint64_t>(d.batch);
     w.Put<int64_t>(d.index);
     w.Put<uint8_t>(d.ok ? 1 : 0);
-    w.PutString(d.ok ? EncodeEvaluation(d.evaluation) : d.error);
+    w.PutString(d.ok ? internal::EncodeEvaluation(d.evaluation) : d.error);
   }
   return std::move(w.bytes());
 }
@@ -338,6 +205,7 @@ World::World(const std::string& what) {
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  remote_message_s_.assign(static_cast<size_t>(size_), 0.0);
 }
 
 World::~World() {
@@ -379,6 +247,31 @@ std::string World::Share(const std::string& bytes) {
       finished_ = true;
       throw Stopped(Reader(word).Get<int32_t>());
     }
+    backoff.Sleep();
+  }
+}
+
+void World::Post(int dest, int tag, const std::string& bytes) {
+  if (tag < kUserTag) throw std::logic_error(fmt::format("mpi::World::Post: tag {}", tag));
+  Send(bytes, dest, tag);
+}
+
+std::optional<World::Message> World::Next(int source, double wait_s) {
+  const Clock::time_point start = Clock::now();
+  Backoff backoff;
+  MPI_Status st;
+  for (;;) {
+    if (Probe(source < 0 ? MPI_ANY_SOURCE : source, MPI_ANY_TAG, &st)) {
+      Message m{st.MPI_SOURCE, st.MPI_TAG, Receive(st)};
+      if (m.tag >= kUserTag) return m;
+      if (!root() && m.tag == kStop) {
+        Send("", 0, kBye);
+        finished_ = true;
+        throw Stopped(Reader(m.bytes).Get<int32_t>());
+      }
+      continue;
+    }
+    if (SecondsSince(start) >= wait_s) return std::nullopt;
     backoff.Sleep();
   }
 }
@@ -476,11 +369,18 @@ struct Evaluator::Impl {
         wants(static_cast<size_t>(w.size()), 0),
         held(static_cast<size_t>(w.size()), 0),
         heard(static_cast<size_t>(w.size()), Clock::now()) {
-    if (s.work_on_root) local = std::make_unique<Threads>(local_evaluator);
+    if (s.work_on_root) {
+      local = std::make_unique<Threads>(local_evaluator);
+      const int cores = AllowedCores();
+      if (cores > 0 && local->size() > cores) {
+        std::cerr << CoresWarning(0, local->size(), cores) << std::endl;
+      }
+    }
   }
 
   void SendWork(int r, const std::vector<Genome>& genomes, int64_t generation, int64_t first_index,
                 const std::vector<size_t>& items) {
+    const Clock::time_point t0 = Clock::now();
     Writer w;
     w.Put<uint64_t>(batch);
     w.Put<int64_t>(generation);
@@ -491,6 +391,7 @@ struct Evaluator::Impl {
     }
     world.bytes_sent_ += static_cast<int64_t>(w.bytes().size());
     Send(w.bytes(), r, kWork);
+    world.message_s_ += SecondsSince(t0);
   }
 
   std::vector<Evaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation,
@@ -518,13 +419,20 @@ struct Evaluator::Impl {
       bool progress = false;
       MPI_Status st;
       while (Probe(MPI_ANY_SOURCE, kUpdate, &st)) {
+        const Timed timed(world.message_s_);
         progress = true;
         const int r = st.MPI_SOURCE;
         const std::string bytes = Receive(st);
         world.bytes_received_ += static_cast<int64_t>(bytes.size());
         heard[static_cast<size_t>(r)] = Clock::now();
         Reader in(bytes);
-        threads[static_cast<size_t>(r)] = in.Get<int32_t>();
+        world.remote_message_s_[static_cast<size_t>(r)] = in.Get<double>();
+        const auto cores = in.Get<int32_t>();
+        const auto rank_threads = in.Get<int32_t>();
+        if (threads[static_cast<size_t>(r)] == 0 && cores > 0 && rank_threads > cores) {
+          std::cerr << CoresWarning(r, rank_threads, cores) << std::endl;
+        }
+        threads[static_cast<size_t>(r)] = rank_threads;
         wants[static_cast<size_t>(r)] += in.Get<int32_t>();
         const auto count = in.Get<uint32_t>();
         for (uint32_t k = 0; k < count; ++k) {
@@ -534,7 +442,7 @@ struct Evaluator::Impl {
           d.ok = in.Get<uint8_t>() != 0;
           const std::string payload = in.GetString();
           if (d.ok) {
-            d.evaluation = DecodeEvaluation(payload);
+            d.evaluation = internal::DecodeEvaluation(payload);
           } else {
             d.error = payload;
           }
@@ -633,7 +541,8 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
   const int n_threads = threads.size();
   // Enough to keep every thread busy and one genome waiting, so that a thread finishing finds
   // its next one here rather than after a round trip.
-  Send(EncodeUpdate(n_threads, n_threads + 1, {}), 0, kUpdate);
+  double message_s = 0;
+  Send(EncodeUpdate(n_threads, n_threads + 1, {}, 0), 0, kUpdate);
   Clock::time_point last_sent = Clock::now();
   Backoff backoff;
   std::vector<Done> done;
@@ -650,6 +559,7 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
         return status;
       }
       if (st.MPI_TAG != kWork) continue;
+      const Timed timed(message_s);
       progress = true;
       Reader in(bytes);
       const auto batch = in.Get<uint64_t>();
@@ -669,7 +579,8 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
     threads.Collect(&done, progress ? microseconds(0) : backoff.Next());
     const bool heartbeat = threads.held() > 0 && SecondsSince(last_sent) > 1.0;
     if (!done.empty() || heartbeat) {
-      Send(EncodeUpdate(n_threads, static_cast<int>(done.size()), done), 0, kUpdate);
+      const Timed timed(message_s);
+      Send(EncodeUpdate(n_threads, static_cast<int>(done.size()), done, message_s), 0, kUpdate);
       last_sent = Clock::now();
       backoff.Reset();
     }

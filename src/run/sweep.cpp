@@ -168,53 +168,72 @@ bool SameRunConfig(const nlohmann::json& recorded, const LearnConfig& config) {
   return Comparable(LearnConfig::FromJson(recorded).ToJson()) == Comparable(config.ToJson());
 }
 
-SweepOutcome RunSweep(RunStore& store, int64_t sweep_id, const std::vector<GridPoint>& points,
-                      const std::string& name, const SweepLearner& learn,
-                      const std::function<void(const std::string&)>& say) {
-  SweepOutcome out;
-  out.run_ids.assign(points.size(), 0);
-  // The runs already begun, matched to their points by configuration.
+std::vector<int64_t> BegunRuns(const RunStore& store, int64_t sweep_id,
+                               const std::vector<GridPoint>& points) {
+  std::vector<int64_t> ids(points.size(), 0);
   const nlohmann::json sweep = store.Sweep(sweep_id);
   std::vector<RunRecord> begun;
   for (const nlohmann::json& id : sweep.at("runs")) begun.push_back(store.Load(id.get<int64_t>()));
   for (size_t i = 0; i < points.size(); ++i) {
     for (auto it = begun.begin(); it != begun.end(); ++it) {
       if (SameRunConfig(it->config, points[i].config)) {
-        out.run_ids[i] = it->id;
+        ids[i] = it->id;
         begun.erase(it);
         break;
       }
     }
   }
+  return ids;
+}
+
+std::optional<SweepRun> PrepareSweepRun(RunStore& store, int64_t sweep_id,
+                                        const std::vector<GridPoint>& points, size_t i,
+                                        int64_t run_id, const std::string& name,
+                                        const std::function<void(const std::string&)>& say) {
+  const size_t n = points.size();
+  const std::string label = points[i].Label();
+  SweepRun r;
+  r.index = i;
+  r.recording.store = &store;
+  r.recording.run_id = run_id;
+  if (run_id != 0) {
+    const RunRecord stored = store.Load(run_id);
+    if (stored.status == "finished") {
+      say(fmt::format("sweep {}: run {}/{} ({}) is run {}, finished", sweep_id, i + 1, n, label,
+                      run_id));
+      return std::nullopt;
+    }
+    r.checkpoint = CheckpointOf(store, run_id);
+    r.resuming = true;
+    // The point's configuration (the sweep's worker count) on the robot the run recorded.
+    r.run = Resolve(points[i].config,
+                    RobotFromTexts(stored.robot, stored.model_text, stored.toml_text));
+    say(fmt::format("sweep {}: run {}/{} ({}): resuming run {} after generation {}", sweep_id,
+                    i + 1, n, label, run_id, r.checkpoint.generation));
+  } else {
+    say(fmt::format("sweep {}: run {}/{} ({})", sweep_id, i + 1, n, label));
+    r.recording.name = name + " " + label;
+    r.recording.sweep_id = sweep_id;
+    r.run = Resolve(points[i].config);
+  }
+  return r;
+}
+
+SweepOutcome RunSweep(RunStore& store, int64_t sweep_id, const std::vector<GridPoint>& points,
+                      const std::string& name, const SweepLearner& learn,
+                      const std::function<void(const std::string&)>& say) {
+  SweepOutcome out;
+  // The runs already begun, matched to their points by configuration.
+  out.run_ids = BegunRuns(store, sweep_id, points);
   const size_t n = points.size();
   for (size_t i = 0; i < n; ++i) {
-    const std::string label = points[i].Label();
-    Recording rec;
-    rec.store = &store;
-    rec.run_id = out.run_ids[i];
-    LearnCheckpoint checkpoint;
-    bool resuming = false;
-    ResolvedRun run;
-    if (rec.run_id != 0) {
-      const RunRecord stored = store.Load(rec.run_id);
-      if (stored.status == "finished") {
-        say(fmt::format("sweep {}: run {}/{} ({}) is run {}, finished", sweep_id, i + 1, n, label,
-                        rec.run_id));
-        continue;
-      }
-      checkpoint = CheckpointOf(store, rec.run_id);
-      resuming = true;
-      // The point's configuration (the sweep's worker count) on the robot the run recorded.
-      run = Resolve(points[i].config,
-                    RobotFromTexts(stored.robot, stored.model_text, stored.toml_text));
-      say(fmt::format("sweep {}: run {}/{} ({}): resuming run {} after generation {}", sweep_id,
-                      i + 1, n, label, rec.run_id, checkpoint.generation));
-    } else {
-      say(fmt::format("sweep {}: run {}/{} ({})", sweep_id, i + 1, n, label));
-      rec.name = name + " " + label;
-      rec.sweep_id = sweep_id;
-      run = Resolve(points[i].config);
-    }
+    std::optional<SweepRun> prepared =
+        PrepareSweepRun(store, sweep_id, points, i, out.run_ids[i], name, say);
+    if (!prepared) continue;
+    Recording& rec = prepared->recording;
+    const ResolvedRun& run = prepared->run;
+    const LearnCheckpoint& checkpoint = prepared->checkpoint;
+    const bool resuming = prepared->resuming;
     const RunRecord done = learn(run, rec, resuming ? &checkpoint : nullptr);
     out.run_ids[i] = done.id;
     say(fmt::format("sweep {}: run {} best fitness {:.4f} after {} evaluations", sweep_id, done.id,

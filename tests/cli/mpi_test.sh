@@ -15,7 +15,8 @@ out="$work/out" err="$work/err"
 source "$(dirname "$0")/check_lib.sh"
 # As root, OpenMPI refuses to start without these (see docs/cluster.md).
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-mpirun=(mpirun --oversubscribe --quiet)
+# Unbound, as ranks of several threads must be (docs/cluster.md).
+mpirun=(mpirun --oversubscribe --bind-to none --quiet)
 tiny=(--budget 36 --set episode.duration=1 --set episode.settle=0.2 --seed 3)
 strip() { grep -v -e '"wall_s"' -e '"run_id"' "$1"; }
 # same DB_A DB_B: every individual of run 1 of A equals run 1's of B (genome, fitness, metrics).
@@ -108,6 +109,58 @@ check die-resume 0 "${mpirun[@]}" -np 3 "$bin" resume 1 --mpi --db "$work/die.db
 same "$work/long-ref.db" "$work/die.db" || { echo "FAIL die: resumed run differs"; fail=1; }
 diff <(strip "$work/long-ref.json") <(strip "$out") >/dev/null ||
   { echo "FAIL die: resumed summary differs"; fail=1; }
+
+# A sweep spreads its runs over the ranks: the same runs, in the same order, as one process.
+grid=(--grid sigma0=0.05,0.1 --repeats 2 --budget 36 --set episode.duration=1
+      --set episode.settle=0.2 --workers 1)
+"$bin" sweep "${grid[@]}" --db "$work/sweep-ref.db" --json >"$work/sweep-ref.json" 2>/dev/null ||
+  { echo "FAIL reference sweep"; fail=1; }
+check sweep-mpi 0 "${mpirun[@]}" -np 3 "$bin" sweep "${grid[@]}" --mpi --db "$work/sweep.db" --json
+diff <(strip "$work/sweep-ref.json") <(strip "$out") >/dev/null ||
+  { echo "FAIL sweep-mpi: --json differs from one process"; fail=1; }
+[ "$(sqlite3 "$work/sweep.db" "SELECT group_concat(name, '|') FROM runs ORDER BY id")" = \
+  "$(sqlite3 "$work/sweep-ref.db" "SELECT group_concat(name, '|') FROM runs ORDER BY id")" ] ||
+  { echo "FAIL sweep-mpi: runs not in the grid's order"; fail=1; }
+m=$(sqlite3 "$work/sweep.db" "ATTACH '$work/sweep-ref.db' AS r; SELECT count(*) FROM individuals a
+  JOIN r.individuals b ON a.run_id = b.run_id AND a.generation = b.generation AND a.idx = b.idx
+  WHERE a.genome = b.genome AND a.fitness = b.fitness AND a.metrics = b.metrics")
+[ "$m" = "$(sqlite3 "$work/sweep-ref.db" "SELECT count(*) FROM individuals")" ] ||
+  { echo "FAIL sweep-mpi: individuals differ"; fail=1; }
+check sweep-table 0 "$bin" table --sweep 1 --style seed002 --db "$work/sweep.db"
+check sweep-one-rank 2 "${mpirun[@]}" -np 1 "$bin" sweep "${grid[@]}" --mpi --db "$work/x.db"
+says sweep-one-rank "--mpi: a sweep needs at least 2 ranks"
+[ -e "$work/x.db" ] && { echo "FAIL sweep-one-rank left a database"; fail=1; }
+
+# A sweep whose rank dies part-way: the job goes down, sweep --resume (here without MPI)
+# finishes it with the same runs.
+long_grid=(--grid sigma0=0.05,0.1 --repeats 2 --budget 120 --set episode.duration=1
+           --set episode.settle=0.2 --workers 1)
+"$bin" sweep "${long_grid[@]}" --db "$work/lsweep-ref.db" >/dev/null 2>&1 ||
+  { echo "FAIL long reference sweep"; fail=1; }
+"${mpirun[@]}" -np 3 "$bin" sweep "${long_grid[@]}" --mpi --db "$work/lsweep.db" >/dev/null 2>&1 &
+job=$!
+if wait_generations "$work/lsweep.db" 3; then
+  for p in $(pgrep -f "evogait sweep .*--db $work/lsweep.db"); do
+    tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2" &&
+      kill -KILL "$p"
+  done
+fi
+wait $job
+[ $? -ne 0 ] || { echo "FAIL sweep-die: the job exited 0"; fail=1; }
+check sweep-die-resume 0 "$bin" sweep --resume 1 --db "$work/lsweep.db"
+m=$(sqlite3 "$work/lsweep.db" "ATTACH '$work/lsweep-ref.db' AS r; SELECT count(*) FROM
+  individuals a JOIN r.individuals b ON a.run_id = b.run_id AND a.generation = b.generation AND
+  a.idx = b.idx WHERE a.genome = b.genome AND a.fitness = b.fitness AND a.metrics = b.metrics")
+[ "$m" = "$(sqlite3 "$work/lsweep-ref.db" "SELECT count(*) FROM individuals")" ] &&
+  [ "$m" = "$(sqlite3 "$work/lsweep.db" "SELECT count(*) FROM individuals")" ] ||
+  { echo "FAIL sweep-die: the resumed sweep differs"; fail=1; }
+
+# The Slurm script's launch line, with mpirun in srun's place.
+check slurm-script 0 env EVOGAIT="$bin" EVOGAIT_LAUNCH="${mpirun[*]} -np 3" \
+  EVOGAIT_ROBOT=quadruped EVOGAIT_GRID=sigma0=0.05,0.1 EVOGAIT_REPEATS=1 EVOGAIT_BUDGET=24 \
+  EVOGAIT_DB="$work/slurm.db" bash "$(dirname "$0")/../../scripts/slurm/sweep.sbatch"
+[ "$(sqlite3 "$work/slurm.db" "SELECT count(*) FROM runs WHERE status = 'finished'")" = 2 ] ||
+  { echo "FAIL slurm-script: not 2 finished runs"; fail=1; }
 
 # Bad input: one line from rank 0, exit status 2, every rank gone.
 check no-launcher 2 "$bin" learn "${tiny[@]}" --mpi --no-db --out "$work/x"

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -69,12 +70,32 @@ class World {
   // returns the status. Called at most once; the destructor of a root World calls it with 2
   // when nothing did (an exception on rank 0 leaves no rank waiting).
   int Finish(int status = 0);
+  // Messages of the layers above (the sweep's scheduler), tags from kUserTag up.
+  static constexpr int kUserTag = 100;
+  struct Message {
+    int source = 0, tag = 0;
+    std::string bytes;
+  };
+  // Sends `bytes` to rank `dest` under `tag` (>= kUserTag), without spinning while it waits.
+  void Post(int dest, int tag, const std::string& bytes);
+  // The next message under a tag >= kUserTag from `source` (-1: any rank), waiting up to
+  // `wait_s` without spinning; none when nothing came. On a rank other than 0, rank 0 finishing
+  // the world meanwhile throws Stopped (acknowledged).
+  std::optional<Message> Next(int source, double wait_s);
+
   // Ends the whole job at once (MPI_Abort), after `message` on standard error.
   [[noreturn]] void Abort(const std::string& message, int status = 1);
 
   // Bytes rank 0 sent and received for evaluations (the Evaluator's messages).
   int64_t bytes_sent() const { return bytes_sent_; }
   int64_t bytes_received() const { return bytes_received_; }
+  // Seconds every rank spent packing, sending, receiving and unpacking evaluation messages (as
+  // the other ranks last reported theirs): what the distribution costs beside the simulation.
+  double message_s() const {
+    double s = message_s_;
+    for (double r : remote_message_s_) s += r;
+    return s;
+  }
 
  private:
   friend class Evaluator;
@@ -82,6 +103,8 @@ class World {
   int rank_ = 0, size_ = 1;
   bool finished_ = false;
   int64_t bytes_sent_ = 0, bytes_received_ = 0;
+  double message_s_ = 0;
+  std::vector<double> remote_message_s_;
 };
 
 // Rank 0's evaluator: generations spread over every rank. Genomes go out at most two per

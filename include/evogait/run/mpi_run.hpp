@@ -5,10 +5,15 @@
 // file system; each rank resolves it again and rank 0 checks that all of them rebuilt the same
 // robot and task before any work.
 
+#include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "evogait/eval/mpi.hpp"
 #include "evogait/run/resolve.hpp"
+#include "evogait/run/sweep.hpp"
+#include "evogait/store/store.hpp"
 
 namespace evogait {
 
@@ -25,5 +30,19 @@ void ShareRun(mpi::World& world, const ResolvedRun& run, int workers);
 // rank 0 finishes the world; returns rank 0's exit status (a run this rank cannot resolve is
 // told to rank 0, which refuses the run).
 int ServeRun(mpi::World& world);
+
+// A sweep over MPI ranks: its runs spread over the ranks, one run per rank at a time with the
+// sweep's --workers threads inside. Rank 0 hands the points out in order as ranks ask for one,
+// and writes every run into `store` (each a normal recorded run of the sweep, begun when it is
+// handed out, so run ids follow the grid's order); it evaluates nothing itself. A rank that
+// sends nothing for `timeout_s` while it holds a run (alive ranks report every second) is named
+// and the job aborted. Returns as RunSweep does.
+SweepOutcome RunSweepMpi(mpi::World& world, RunStore& store, int64_t sweep_id,
+                         const std::vector<GridPoint>& points, const std::string& name,
+                         double timeout_s, const std::function<void(const std::string&)>& say);
+
+// Every rank but 0 of a sweep: learns the runs rank 0 hands out until there are none left;
+// returns rank 0's exit status.
+int ServeSweep(mpi::World& world);
 
 }  // namespace evogait

@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "evogait/eval/learn.hpp"
 #include "evogait/run/config.hpp"
 #include "evogait/run/recording.hpp"
+#include "evogait/run/resolve.hpp"
 #include "evogait/store/store.hpp"
 
 namespace evogait {
@@ -79,6 +81,25 @@ struct SweepOutcome {
 // lines and Ctrl-C.
 using SweepLearner = std::function<RunRecord(const ResolvedRun& run, Recording& recording,
                                              const LearnCheckpoint* resume)>;
+
+// The runs of sweep `sweep_id` already begun, matched to `points` by configuration (0: none).
+std::vector<int64_t> BegunRuns(const RunStore& store, int64_t sweep_id,
+                               const std::vector<GridPoint>& points);
+
+// Point `index` of a sweep made ready to learn: resolved (on the robot it recorded when it was
+// begun), with its checkpoint when it resumes. None for a run already finished. `say` receives
+// the line that announces it.
+struct SweepRun {
+  size_t index = 0;
+  ResolvedRun run;
+  Recording recording;  // the store, the run id (0: new) or the new run's name and sweep
+  LearnCheckpoint checkpoint;
+  bool resuming = false;
+};
+std::optional<SweepRun> PrepareSweepRun(RunStore& store, int64_t sweep_id,
+                                        const std::vector<GridPoint>& points, size_t index,
+                                        int64_t run_id, const std::string& name,
+                                        const std::function<void(const std::string&)>& say);
 
 // Runs the points of sweep `sweep_id` one after another, each a recorded run of `store` named
 // `name` plus its label. Points whose runs were begun before (matched by configuration) are
