@@ -113,12 +113,12 @@ nlohmann::json Layout(const MpiBenchOptions& o, int ranks, int threads, bool mpi
 }
 
 double LearnWall(const MpiBenchOptions& o, std::string launch, const std::string& more,
-                 int core = -1) {
+                 int core = -1, int workers = 1) {
   if (core >= 0) launch = fmt::format("taskset -c {} {}", core, launch);
   const std::string command = fmt::format(
-      "{}{} learn --robot {} --budget {} --workers 1 --no-db --out /tmp/evogait-bench-mpi-{} "
+      "{}{} learn --robot {} --budget {} --workers {} --no-db --out /tmp/evogait-bench-mpi-{} "
       "--json{} 2>/dev/null",
-      launch, Program(o), o.robot, o.learn_budget, getpid(), more);
+      launch, Program(o), o.robot, o.learn_budget, workers, getpid(), more);
   const nlohmann::json j = nlohmann::json::parse(Capture(command));
   return j.at("wall_s").get<double>();
 }
@@ -265,7 +265,7 @@ nlohmann::json RunMpiBench(const MpiBenchOptions& o, std::ostream* progress) {
                            {"s_per_eval_1_thread", 1 / Quantile(single, 0.5)},
                            {"message_overhead_share", Quantile(overhead, 0.5)}};
   if (o.learn_budget > 0) {
-    std::vector<double> one_s, two_s, learn_efficiency;
+    std::vector<double> one_s, two_s, threads_s, learn_efficiency, threads_efficiency;
     for (int k = 0; k < o.repeats; ++k) {
       double rates = 0;  // the pinned cores' rates in runs per second, at best 2 ranks' rate
       for (int c = 0; c < pinned; ++c) {
@@ -275,17 +275,22 @@ nlohmann::json RunMpiBench(const MpiBenchOptions& o, std::ostream* progress) {
       rates *= 2.0 / pinned;
       two_s.push_back(LearnWall(o, Mpirun(2), " --mpi"));
       learn_efficiency.push_back(1 / (two_s.back() * rates));
+      threads_s.push_back(LearnWall(o, "", "", -1, 2));
+      threads_efficiency.push_back(1 / (threads_s.back() * rates));
       if (progress) {
         *progress << fmt::format(
             "learn, {} evaluations: {:.1f} s on 1 thread (median over the cores so far), "
-            "{:.1f} s on 2 ranks: efficiency {:.3f}\n",
-            o.learn_budget, Quantile(one_s, 0.5), two_s.back(), learn_efficiency.back());
+            "{:.1f} s on 2 ranks, {:.1f} s on 2 threads: efficiency {:.3f} and {:.3f}\n",
+            o.learn_budget, Quantile(one_s, 0.5), two_s.back(), threads_s.back(),
+            learn_efficiency.back(), threads_efficiency.back());
       }
     }
     result["learn"] = {{"budget", o.learn_budget},
                        {"wall_s_1_thread", Quantile(one_s, 0.5)},
                        {"wall_s_2_ranks", Quantile(two_s, 0.5)},
-                       {"efficiency_2_ranks", Quantile(learn_efficiency, 0.5)}};
+                       {"wall_s_2_threads", Quantile(threads_s, 0.5)},
+                       {"efficiency_2_ranks", Quantile(learn_efficiency, 0.5)},
+                       {"efficiency_2_threads", Quantile(threads_efficiency, 0.5)}};
   }
   return result;
 }
@@ -311,9 +316,11 @@ void PrintMpiBench(const nlohmann::json& r, std::ostream& out) {
   if (r.contains("learn")) {
     const nlohmann::json& l = r["learn"];
     out << fmt::format(
-        "learn ({} evaluations): {:.1f} s on 1 thread, {:.1f} s on 2 ranks, efficiency {:.3f}\n",
+        "learn ({} evaluations): {:.1f} s on 1 thread, {:.1f} s on 2 ranks (efficiency {:.3f}), "
+        "{:.1f} s on 2 threads ({:.3f})\n",
         l["budget"].get<int>(), l["wall_s_1_thread"].get<double>(),
-        l["wall_s_2_ranks"].get<double>(), l["efficiency_2_ranks"].get<double>());
+        l["wall_s_2_ranks"].get<double>(), l["efficiency_2_ranks"].get<double>(),
+        l["wall_s_2_threads"].get<double>(), l["efficiency_2_threads"].get<double>());
   }
 }
 

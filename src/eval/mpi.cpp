@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #ifdef EVOGAIT_MPI
@@ -97,9 +98,11 @@ enum Tag : int { kSetup = 1, kReady = 2, kWork = 3, kUpdate = 4, kStop = 5, kBye
 class Backoff {
  public:
   void Reset() { next_ = microseconds(5); }
-  microseconds Next() {
-    const microseconds d = next_;
-    next_ = std::min(next_ * 2, microseconds(500));
+  // `longest`: how long a wait may grow when nothing is due soon (every waiting thread's wakeup
+  // preempts a worker on a busy node).
+  microseconds Next(microseconds longest = microseconds(500)) {
+    const microseconds d = std::min(next_, longest);
+    next_ = std::min(next_ * 2, longest);
     return d;
   }
   void Sleep() { std::this_thread::sleep_for(Next()); }
@@ -356,6 +359,7 @@ struct Evaluator::Impl {
   std::unique_ptr<Threads> local;  // null: rank 0 does not evaluate
   std::function<bool()> interrupt;
   uint64_t batch = 0;
+  double eval_s = 0;  // an evaluation's wall time on one thread, from the last batch
   // Per rank (index 0 unused): threads it reported, genomes it asked for and has not been
   // given, genomes it holds, when it was last heard from.
   std::vector<int> threads, wants, held;
@@ -394,24 +398,56 @@ struct Evaluator::Impl {
     world.message_s_ += SecondsSince(t0);
   }
 
+  // How long rank 0 may sleep between looks at the network. While the batch still has genomes
+  // to hand out, every rank holds one waiting beside its threads, so a result read late stalls
+  // nobody: a tenth of an evaluation is safe. At the batch's end each answer is awaited.
+  microseconds Patience(bool ending) const {
+    if (ending || eval_s <= 0) return microseconds(500);
+    const auto tenth = microseconds(static_cast<int64_t>(eval_s * 1e5));
+    return std::clamp(tenth, microseconds(500), microseconds(5000));
+  }
+
   std::vector<Evaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation,
                                    int64_t first_index) {
     ++batch;
+    if (local) local->DropBefore(batch);
     const size_t n = genomes.size();
+    const Clock::time_point started = Clock::now();
     std::vector<Evaluation> results(n);
     std::vector<bool> have(n, false);
     size_t next = 0, received = 0;
+    // Who holds each genome (0: rank 0's threads), in the order handed out, and which were
+    // handed out twice (see below).
+    std::vector<int> owner(n, -1);
+    std::vector<bool> twice(n, false);
+    std::vector<size_t> order;
+    order.reserve(n);
     auto take = [&](int rank, Done& d) {
+      // A finished batch's answer: a genome that was handed out twice, or a batch abandoned by
+      // an interrupt.
+      if (d.batch != batch) return;
       if (!d.ok) {
         if (d.error == "interrupted") throw EpisodeInterrupted();
         throw std::runtime_error(rank == 0 ? d.error : fmt::format("rank {}: {}", rank, d.error));
       }
-      if (d.batch != batch) return;  // a batch abandoned by an interrupt
       const size_t i = static_cast<size_t>(d.index - first_index);
-      if (i >= n || have[i]) throw std::runtime_error("mpi: an evaluation came back twice");
+      if (i >= n || (have[i] && !twice[i])) {
+        throw std::runtime_error("mpi: an evaluation came back twice");
+      }
+      if (have[i]) return;  // the other copy was first; both are the same, bit for bit
       results[i] = std::move(d.evaluation);
       have[i] = true;
       ++received;
+    };
+    // Once every genome is out, a thread left idle takes a copy of the genome handed out last
+    // that is still out elsewhere (most likely waiting behind another one there): whichever
+    // copy finishes first counts, and as an evaluation depends only on (seed, generation,
+    // index) the two are the same. The batch's end then waits for no queue.
+    auto copy_for = [&](int rank) -> std::optional<size_t> {
+      for (auto it = order.rbegin(); it != order.rend(); ++it) {
+        if (!have[*it] && !twice[*it] && owner[*it] != rank) return *it;
+      }
+      return std::nullopt;
     };
     Backoff backoff;
     std::vector<Done> done;
@@ -460,13 +496,26 @@ struct Evaluator::Impl {
         return held_now < own_threads ||
                (held_now == own_threads && static_cast<int>(n - next) > all_threads);
       };
-      for (int r = 1; r < world.size() && next < n; ++r) {
+      auto hand = [&](int rank) {
+        owner[next] = rank;
+        order.push_back(next);
+        return next++;
+      };
+      for (int r = 1; r < world.size(); ++r) {
         const size_t ru = static_cast<size_t>(r);
         std::vector<size_t> items;
         while (items.size() < 2 && wants[ru] > 0 && next < n && may_take(held[ru], threads[ru])) {
-          items.push_back(next++);
+          items.push_back(hand(r));
           --wants[ru];
           ++held[ru];
+        }
+        if (next == n && items.empty() && wants[ru] > 0 && held[ru] < threads[ru]) {
+          if (const std::optional<size_t> i = copy_for(r)) {
+            twice[*i] = true;
+            items.push_back(*i);
+            --wants[ru];
+            ++held[ru];
+          }
         }
         if (!items.empty()) {
           if (held[ru] == static_cast<int>(items.size())) heard[ru] = Clock::now();
@@ -476,17 +525,25 @@ struct Evaluator::Impl {
       }
       if (local) {
         while (next < n && may_take(local->held(), local->size())) {
-          local->Push({batch, generation, first_index + static_cast<int64_t>(next), genomes[next]});
-          ++next;
+          const size_t i = hand(0);
+          local->Push({batch, generation, first_index + static_cast<int64_t>(i), genomes[i]});
           progress = true;
+        }
+        if (next == n && local->held() < local->size()) {
+          if (const std::optional<size_t> i = copy_for(0)) {
+            twice[*i] = true;
+            local->Push({batch, generation, first_index + static_cast<int64_t>(*i), genomes[*i]});
+            progress = true;
+          }
         }
       }
       if (progress) backoff.Reset();
       done.clear();
+      const microseconds patience = Patience(static_cast<int>(n - next) <= all_threads);
       if (local) {
-        local->Collect(&done, progress ? microseconds(0) : backoff.Next());
+        local->Collect(&done, progress ? microseconds(0) : backoff.Next(patience));
       } else if (!progress) {
-        backoff.Sleep();
+        std::this_thread::sleep_for(backoff.Next(patience));
       }
       for (Done& d : done) take(0, d);
       if (interrupt && interrupt()) throw EpisodeInterrupted();
@@ -501,6 +558,9 @@ struct Evaluator::Impl {
         }
       }
     }
+    int all_threads = local ? local->size() : 0;
+    for (int r = 1; r < world.size(); ++r) all_threads += threads[static_cast<size_t>(r)];
+    if (n > 0) eval_s = SecondsSince(started) * all_threads / static_cast<double>(n);
     return results;
   }
 };
@@ -528,7 +588,7 @@ std::vector<Evaluation> Evaluator::Evaluate(const std::vector<Genome>& genomes, 
 
 void Evaluator::set_interrupt(const std::function<bool()>& interrupt) {
   impl_->interrupt = interrupt;
-  impl_->local_evaluator.set_interrupt(interrupt);
+  if (impl_->local) impl_->local->set_interrupt(interrupt);
 }
 
 int Serve(World& world, const Task& task, uint64_t seed, const Settings& settings) {
@@ -536,8 +596,8 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
   if (world.root()) throw std::invalid_argument("mpi::Serve runs on the ranks other than 0");
   evogait::Evaluator evaluator(task, settings.workers, seed);
   std::atomic<bool> stopping{false};
-  evaluator.set_interrupt([&stopping] { return stopping.load(); });
   Threads threads(evaluator);
+  threads.set_interrupt([&stopping] { return stopping.load(); });
   const int n_threads = threads.size();
   // Enough to keep every thread busy and one genome waiting, so that a thread finishing finds
   // its next one here rather than after a round trip.
@@ -563,6 +623,7 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
       progress = true;
       Reader in(bytes);
       const auto batch = in.Get<uint64_t>();
+      threads.DropBefore(batch);
       const auto generation = in.Get<int64_t>();
       const auto count = in.Get<uint32_t>();
       for (uint32_t k = 0; k < count; ++k) {
@@ -576,7 +637,11 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
     }
     if (progress) backoff.Reset();
     done.clear();
-    threads.Collect(&done, progress ? microseconds(0) : backoff.Next());
+    // With every thread busy and one genome waiting, nothing is due from rank 0: wait for the
+    // threads (they wake this one) and look at the network seldom.
+    const bool full = threads.held() > n_threads;
+    threads.Collect(&done, progress ? microseconds(0)
+                                    : backoff.Next(full ? microseconds(20000) : microseconds(500)));
     const bool heartbeat = threads.held() > 0 && SecondsSince(last_sent) > 1.0;
     if (!done.empty() || heartbeat) {
       const Timed timed(message_s);

@@ -3,11 +3,13 @@
 // The MPI layer's plain parts (src/eval/mpi.cpp): its wire format and a rank's worker threads.
 // Nothing here calls MPI. Not installed.
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <cstring>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -118,6 +120,10 @@ struct Done {
 class Threads {
  public:
   explicit Threads(evogait::Evaluator& evaluator) : evaluator_(evaluator) {
+    // An episode stops at its next step when the run is interrupted or its batch is over.
+    evaluator_.set_interrupt([this] {
+      return (interrupt_ && interrupt_()) || RunningBatch() < first_live_batch_.load();
+    });
     for (int w = 0; w < evaluator.workers(); ++w) threads_.emplace_back([this, w] { Loop(w); });
   }
   ~Threads() {
@@ -131,6 +137,16 @@ class Threads {
   }
 
   int size() const { return static_cast<int>(threads_.size()); }
+  // Checked within every episode, with the end of its batch; set before any Push.
+  void set_interrupt(std::function<bool()> interrupt) { interrupt_ = std::move(interrupt); }
+  // Jobs of batches before `batch` are not wanted any more (copies handed out twice whose other
+  // copy won): the running ones stop, the queued ones are dropped, each answered as
+  // "interrupted" for its own, finished batch.
+  void DropBefore(uint64_t batch) {
+    if (batch <= first_live_batch_.load()) return;
+    first_live_batch_ = batch;
+    job_cv_.notify_all();
+  }
   void Push(Job job) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -168,7 +184,9 @@ class Threads {
       Done d;
       d.batch = job.batch;
       d.index = job.index;
+      RunningBatch() = job.batch;
       try {
+        if (job.batch < first_live_batch_.load()) throw EpisodeInterrupted();
         d.evaluation = evaluator_.EvaluateOne(job.genome, job.generation, job.index, w);
       } catch (const EpisodeInterrupted&) {
         d.ok = false;
@@ -186,7 +204,15 @@ class Threads {
     }
   }
 
+  // The batch of the job this thread runs.
+  static uint64_t& RunningBatch() {
+    thread_local uint64_t batch = 0;
+    return batch;
+  }
+
   evogait::Evaluator& evaluator_;
+  std::function<bool()> interrupt_;
+  std::atomic<uint64_t> first_live_batch_{0};
   std::vector<std::thread> threads_;
   std::mutex mutex_;
   std::condition_variable job_cv_, done_cv_;

@@ -144,6 +144,9 @@ done <<'CASES'
 2|--robot: the robot is --run's; give one or the other|bench hardware --run 1 --db run.db --robot brat
 2|--seconds must be in [0, 3600], got -1|bench hardware --run 1 --db run.db --seconds -1
 2|--worlds must be in [20, 10000], got 5|bench robustness --worlds 5
+2|--max-ranks must be >= 2, got 1|bench mpi --max-ranks 1
+2|--batch must be >= 1, got 0|bench mpi --batch 0
+2|--mpi-no-work-on-root needs --mpi|learn --mpi-no-work-on-root --db run.db --out new
 2|--friction must be LO,HI (two numbers), got 1 value(s)|bench robustness --friction 1
 2|--nominal-run and --robust-run go together|bench robustness --nominal-run 1 --db run.db
 2|run 2 has no individuals yet|bench hardware --run 2 --db run.db

@@ -55,7 +55,7 @@ grep -q "mpi: 3 ranks x 1 threads" "$work/3x1.json" 2>/dev/null && {
   echo "FAIL the mpi line went to standard output"; fail=1; }
 
 # A longer run for the faults: killed part-way, then resumed.
-long=(--budget 120 --set episode.duration=1 --set episode.settle=0.2 --seed 5 --workers 1)
+long=(--budget 360 --set episode.duration=2 --set episode.settle=0.2 --seed 5 --workers 1)
 "$bin" learn "${long[@]}" --db "$work/long-ref.db" --out "$work/long-ref" --json \
   >"$work/long-ref.json" 2>/dev/null || { echo "FAIL long reference run"; exit 1; }
 # wait_generations DB N: until the run has N generations recorded (at most 60 s).
@@ -178,6 +178,13 @@ says no-root-work-alone "--mpi-no-work-on-root: with one rank nobody would evalu
 check bad-timeout 2 "${mpirun[@]}" -np 2 "$bin" learn "${tiny[@]}" --mpi --mpi-timeout 0 \
   --no-db --out "$work/x"
 says bad-timeout "--mpi-timeout must be > 0 s, got 0"
+
+# mpirun binds each of two ranks to one core by default: a rank of two threads there is warned.
+if [ "$(nproc)" -ge 2 ]; then
+  check bound-warning 0 mpirun --quiet -np 2 "$bin" learn "${tiny[@]}" --workers 2 --mpi --no-db \
+    --out "$work/x"
+  says bound-warning "mpi: warning: rank 1 runs 2 threads on 1 core it is bound to: start mpirun with --bind-to none"
+fi
 
 # Ranks that see different mesh files (each node its own disk: here each rank its own working
 # folder, against which the model's meshdir resolves).
