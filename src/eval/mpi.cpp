@@ -135,6 +135,44 @@ bool Probe(int source, int tag, MPI_Status* status) {
   return flag != 0;
 }
 
+// Sends that are not waited for: a small message is copied out at once, but its request
+// completes only once the receiver looks at the network, and the receiver may be a rank that
+// sleeps while its threads work. Requests are tested as the sender goes on; the order of
+// messages between two ranks is kept (MPI does not let them overtake).
+class Outbox {
+ public:
+  Outbox() = default;
+  Outbox(const Outbox&) = delete;
+  Outbox& operator=(const Outbox&) = delete;
+  ~Outbox() { Drain(); }
+
+  void Post(std::string bytes, int dest, int tag) {
+    items_.push_back({std::move(bytes), MPI_REQUEST_NULL});
+    Item& item = items_.back();
+    MPI_Isend(item.bytes.data(), static_cast<int>(item.bytes.size()), MPI_BYTE, dest, tag,
+              MPI_COMM_WORLD, &item.request);
+    Progress();
+  }
+  // Forgets the sends that completed (in order).
+  void Progress() {
+    while (!items_.empty()) {
+      int done = 0;
+      MPI_Test(&items_.front().request, &done, MPI_STATUS_IGNORE);
+      if (!done) return;
+      items_.pop_front();
+    }
+  }
+  // Waits, without spinning, until every send completed.
+  void Drain();
+
+ private:
+  struct Item {
+    std::string bytes;
+    MPI_Request request;
+  };
+  std::deque<Item> items_;  // a deque: elements stay where MPI was told they are
+};
+
 std::string Receive(const MPI_Status& probed) {
   int count = 0;
   MPI_Get_count(&probed, MPI_BYTE, &count);
@@ -156,6 +194,11 @@ void Send(const std::string& bytes, int dest, int tag) {
     if (done) return;
     backoff.Sleep();
   }
+}
+
+void Outbox::Drain() {
+  Backoff backoff;
+  for (Progress(); !items_.empty(); Progress()) backoff.Sleep();
 }
 
 // What a rank other than 0 tells rank 0 after its threads finished something, or every second
@@ -358,6 +401,7 @@ struct Evaluator::Impl {
   evogait::Evaluator local_evaluator;
   std::unique_ptr<Threads> local;  // null: rank 0 does not evaluate
   std::function<bool()> interrupt;
+  Outbox outbox;  // work on its way
   uint64_t batch = 0;
   double eval_s = 0;  // an evaluation's wall time on one thread, from the last batch
   // Per rank (index 0 unused): threads it reported, genomes it asked for and has not been
@@ -394,7 +438,7 @@ struct Evaluator::Impl {
       w.PutDoubles(genomes[i]);
     }
     world.bytes_sent_ += static_cast<int64_t>(w.bytes().size());
-    Send(w.bytes(), r, kWork);
+    outbox.Post(std::move(w.bytes()), r, kWork);
     world.message_s_ += SecondsSince(t0);
   }
 
@@ -539,6 +583,7 @@ struct Evaluator::Impl {
       }
       if (progress) backoff.Reset();
       done.clear();
+      outbox.Progress();
       const microseconds patience = Patience(static_cast<int>(n - next) <= all_threads);
       if (local) {
         local->Collect(&done, progress ? microseconds(0) : backoff.Next(patience));
@@ -602,7 +647,8 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
   // Enough to keep every thread busy and one genome waiting, so that a thread finishing finds
   // its next one here rather than after a round trip.
   double message_s = 0;
-  Send(EncodeUpdate(n_threads, n_threads + 1, {}, 0), 0, kUpdate);
+  Outbox outbox;
+  outbox.Post(EncodeUpdate(n_threads, n_threads + 1, {}, 0), 0, kUpdate);
   Clock::time_point last_sent = Clock::now();
   Backoff backoff;
   std::vector<Done> done;
@@ -614,6 +660,7 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
       if (st.MPI_TAG == kStop) {
         const int status = Reader(bytes).Get<int32_t>();
         stopping = true;  // the running episodes end at their next step
+        outbox.Drain();
         Send("", 0, kBye);
         world.finished_ = true;
         return status;
@@ -636,6 +683,7 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
       }
     }
     if (progress) backoff.Reset();
+    outbox.Progress();
     done.clear();
     // With every thread busy and one genome waiting, nothing is due from rank 0: wait for the
     // threads (they wake this one) and look at the network seldom.
@@ -645,7 +693,8 @@ int Serve(World& world, const Task& task, uint64_t seed, const Settings& setting
     const bool heartbeat = threads.held() > 0 && SecondsSince(last_sent) > 1.0;
     if (!done.empty() || heartbeat) {
       const Timed timed(message_s);
-      Send(EncodeUpdate(n_threads, static_cast<int>(done.size()), done, message_s), 0, kUpdate);
+      outbox.Post(EncodeUpdate(n_threads, static_cast<int>(done.size()), done, message_s), 0,
+                  kUpdate);
       last_sent = Clock::now();
       backoff.Reset();
     }
