@@ -12,7 +12,6 @@
 
 #ifdef EVOGAIT_MPI
 #include <mpi.h>
-#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -81,6 +80,8 @@ bool Built() { return true; }
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using internal::AllowedCores;
+using internal::CoresWarning;
 using internal::Done;
 using internal::Job;
 using internal::Reader;
@@ -203,22 +204,6 @@ void Outbox::Drain() {
 
 // What a rank other than 0 tells rank 0 after its threads finished something, or every second
 // while it holds work: its thread count, how many more genomes it takes, its results.
-// The cores this process may run on: mpirun binds each rank to one core by default, which a
-// rank of several threads must be told not to (--bind-to none).
-int AllowedCores() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof(set), &set) != 0) return 0;
-  return CPU_COUNT(&set);
-}
-
-std::string CoresWarning(int rank, int threads, int cores) {
-  return fmt::format(
-      "mpi: warning: rank {} runs {} threads on {} core{} it is bound to: start mpirun with "
-      "--bind-to none (or --map-by slot:PE={}), srun with --cpus-per-task={}",
-      rank, threads, cores, cores == 1 ? "" : "s", threads, threads);
-}
-
 std::string EncodeUpdate(int threads, int want, const std::vector<Done>& done, double message_s) {
   Writer w;
   w.Put<double>(message_s);

@@ -3,6 +3,9 @@
 // The MPI layer's plain parts (src/eval/mpi.cpp): its wire format and a rank's worker threads.
 // Nothing here calls MPI. Not installed.
 
+#include <fmt/format.h>
+#include <sched.h>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -221,5 +224,21 @@ class Threads {
   int held_ = 0;
   bool stopping_ = false;
 };
+
+// The cores this process may run on: mpirun binds each rank to one core by default, which a
+// rank of several threads must be told not to (--bind-to none).
+inline int AllowedCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) != 0) return 0;
+  return CPU_COUNT(&set);
+}
+
+inline std::string CoresWarning(int rank, int threads, int cores) {
+  return fmt::format(
+      "mpi: warning: rank {} runs {} threads on {} core{} it is bound to: start mpirun with "
+      "--bind-to none (or --map-by slot:PE={}), srun with --cpus-per-task={}",
+      rank, threads, cores, cores == 1 ? "" : "s", threads, threads);
+}
 
 }  // namespace evogait::mpi::internal
