@@ -183,7 +183,7 @@ LearnConfig ConfigOptions::Build() const {
 }
 
 void AddRecordingOptions(CLI::App& cmd, RecordingOptions& o) {
-  cmd.add_option("--out", o.out, "Output folder")->capture_default_str();
+  cmd.add_option("-o,--out", o.out, "Output folder")->capture_default_str();
   CLI::Option* db = AddDbOption(cmd, o.db);
   cmd.add_flag("--no-db", o.no_db, "Do not record the run")->excludes(db);
   cmd.add_option("--name", o.name, "The run's name in the database (default robot-gait-optimizer)");

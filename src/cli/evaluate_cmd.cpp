@@ -32,6 +32,12 @@ void AddEvaluate(CLI::App& app, int& status) {
       "generation g of that learn run. Protocol: docs/protocol.md.");
   AddConfigOptions(*cmd, o->config, "Unused (an optimizer's budget is its own)");
   cmd->add_flag("--stdio", o->stdio, "Serve the JSON-lines protocol on stdin/stdout");
+  cmd->footer(
+      "Examples:\n"
+      "  # JSON lines in, scores out (docs/protocol.md)\n"
+      "  evogait evaluate --stdio --robot darwin\n"
+      "  # the search space\n"
+      "  echo '{\"op\": \"space\"}' | evogait evaluate --stdio");
   cmd->callback([o, &status] {
     if (!o->stdio) {
       throw std::invalid_argument(

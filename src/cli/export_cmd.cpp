@@ -84,22 +84,49 @@ std::string Csv(const std::vector<nlohmann::json>& rows) {
 
 void AddExport(CLI::App& app, int& status) {
   struct Options {
-    std::string run, db = kDefaultDbFile, format, output;
+    std::string run, db = kDefaultDbFile, format = "csv", output;
+    bool force = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "export",
       "Export a recorded run's generations and individuals (genome, fitness, flags, every "
       "episode metric): --format csv writes generations.csv and individuals.csv into a folder, "
-      "--format json one object {run, generations, individuals} to a file or stdout.");
+      "--format json one object {run, generations, individuals} to a file or stdout. Files "
+      "already there are kept unless --force.");
   cmd->add_option("RUN", o->run, "Run id (see evogait runs)")->required();
   AddDbOption(*cmd, o->db);
-  cmd->add_option("--format", o->format, "csv or json")->required();
-  cmd->add_option("-o,--output", o->output,
+  cmd->add_option("--format", o->format, "csv or json")->capture_default_str();
+  cmd->add_option("-o,--out", o->output,
                   "csv: the folder (default run-RUN); json: the file (default: stdout)");
+  cmd->add_option("--output", o->output)->group("");  // the earlier spelling
+  cmd->add_flag("--force", o->force, "Overwrite files already there");
+  cmd->footer(
+      "Examples:\n"
+      "  # generations.csv and individuals.csv in run-3/\n"
+      "  evogait export 3\n"
+      "  # one JSON file\n"
+      "  evogait export 3 --format json -o 3.json\n"
+      "  # replace what out/ holds\n"
+      "  evogait export 3 -o out --force");
   cmd->callback([o, &status] {
     if (o->format != "csv" && o->format != "json") {
       throw std::invalid_argument(fmt::format("--format must be csv or json, got '{}'", o->format));
+    }
+    // Refused before anything is read, so that nothing is half-replaced.
+    auto refuse_existing = [&](const fs::path& file) {
+      if (!o->force && fs::exists(file)) {
+        throw std::invalid_argument(
+            fmt::format("-o: '{}' exists; --force overwrites it", file.string()));
+      }
+    };
+    const int64_t id_checked = RunStore::ParseRunId(o->run);
+    if (o->format == "json" && !o->output.empty()) refuse_existing(o->output);
+    if (o->format == "csv") {
+      const fs::path dir =
+          o->output.empty() ? fs::path(fmt::format("run-{}", id_checked)) : fs::path(o->output);
+      refuse_existing(dir / "generations.csv");
+      refuse_existing(dir / "individuals.csv");
     }
     const int64_t id = RunStore::ParseRunId(o->run);
     const RunStore store(o->db, RunStore::Mode::kExisting);

@@ -42,6 +42,16 @@ void AddLearn(CLI::App& app, int& status) {
                 "Print one JSON object at the end (with \"run_id\"); progress goes to stderr");
   cmd->add_flag("--video", o->video,
                 "Also render the best individual into best.mp4 in --out (needs ffmpeg and EGL)");
+  cmd->footer(
+      "Examples:\n"
+      "  # the quadruped learns to walk, in about a minute\n"
+      "  evogait learn\n"
+      "  # seed 002's biped, another seed\n"
+      "  evogait learn --robot darwin --budget 3000 --seed 2\n"
+      "  # a model of your own; the rest is inferred\n"
+      "  evogait learn --model go1.xml -o go1-out\n"
+      "  # the evaluations over 4 MPI ranks\n"
+      "  mpirun -np 4 --bind-to none evogait learn --mpi");
   cmd->callback([o, &status] {
     // Under MPI the other ranks only evaluate what rank 0 resolves and hands out.
     const std::unique_ptr<mpi::World> world = StartMpi(o->mpi);

@@ -70,6 +70,12 @@ void AddLive(CLI::App& app, int& status) {
                 "Print one JSON object at the end (the learn summary with \"live\": trials, falls "
                 "by direction, get-ups, interventions, distance, robot time, servo work, "
                 "reversals, best speed over time); progress goes to stderr");
+  cmd->footer(
+      "Examples:\n"
+      "  # the default robot learns while it walks, never reset\n"
+      "  evogait live\n"
+      "  # the brat, falls and get-ups, a JSON report\n"
+      "  evogait live --robot brat --json");
   cmd->callback([o, cmd, &status] {
     LearnConfig config = o->config;
     for (const std::string& s : o->sets) config.Set(s);

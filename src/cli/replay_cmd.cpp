@@ -46,6 +46,14 @@ void AddReplay(CLI::App& app, int& status) {
                   "key=value settings over the run's own (as learn), e.g. fitness.torque=[0.9,0.9] "
                   "with --fitness robust for a supply sagged 10 %");
   cmd->add_flag("--json", o->json, "Print one JSON object");
+  cmd->footer(
+      "Examples:\n"
+      "  # the best individual again, its fitness checked\n"
+      "  evogait replay 3\n"
+      "  # the second best\n"
+      "  evogait replay 3 --rank 2\n"
+      "  # individual 41\n"
+      "  evogait replay 3 --individual 41");
   cmd->callback([o, cmd, &status] {
     const int64_t id = RunStore::ParseRunId(o->run);
     const RunStore store(o->db, RunStore::Mode::kExisting);

@@ -46,6 +46,12 @@ void AddReport(CLI::App& app, int& status) {
       ->capture_default_str();
   cmd->add_option("-o,--out", o->out, "The HTML file to write")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print {\"path\", \"bytes\", \"runs\"} on stdout");
+  cmd->footer(
+      "Examples:\n"
+      "  # report.html of run 3\n"
+      "  evogait report 3\n"
+      "  # two runs side by side\n"
+      "  evogait report 3 5 -o compare.html");
   cmd->callback([o, &status] {
     namespace fs = std::filesystem;
     if (o->runs.empty() && o->sweep.empty()) {

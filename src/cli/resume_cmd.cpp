@@ -32,9 +32,17 @@ void AddResume(CLI::App& app, int& status) {
   cmd->add_option("--workers", o->workers,
                   "Worker threads (default: as the run was started; results do not depend on "
                   "it)");
-  cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
+  cmd->add_option("-o,--out", o->out, "Output folder")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print the same JSON object as evogait learn --json at the end");
   AddMpiOptions(*cmd, o->mpi);
+  cmd->footer(
+      "Examples:\n"
+      "  # continue run 3 where it stopped\n"
+      "  evogait resume 3\n"
+      "  # on 4 threads, the summary as JSON\n"
+      "  evogait resume 3 --workers 4 --json\n"
+      "  # the rest of it over MPI\n"
+      "  mpirun -np 4 --bind-to none evogait resume 3 --mpi");
   cmd->callback([o, cmd, &status] {
     const std::unique_ptr<mpi::World> world = StartMpi(o->mpi);
     if (world && !world->root()) {

@@ -1,4 +1,5 @@
-// `evogait runs`: the runs recorded in the database, one line each.
+// `evogait runs`: the runs recorded in the database, one line each; sorted, filtered, cut
+// short; `runs rm RUN` removes one.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -6,41 +7,155 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "evogait/core/suggest.hpp"
 #include "evogait/store/store.hpp"
 
 namespace evogait::cli {
+namespace {
+
+// A row's value under KEY of runs --json, as text for --filter ("" for null).
+std::string Text(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+std::vector<std::string> Keys(const nlohmann::json& row) {
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : row.items()) keys.push_back(k);
+  return keys;
+}
+
+void CheckKey(const std::string& option, const std::string& key,
+              const std::vector<std::string>& keys) {
+  if (std::find(keys.begin(), keys.end(), key) != keys.end()) return;
+  throw std::invalid_argument(fmt::format("{}: no key '{}'{} (keys: {})", option, key,
+                                          DidYouMean(key, keys), fmt::join(keys, ", ")));
+}
+
+}  // namespace
 
 void AddRuns(CLI::App& app, int& status) {
   struct Options {
     std::string db = kDefaultDbFile;
     bool json = false;
+    std::string sort;
+    std::vector<std::string> filters;
+    int64_t limit = 0;
+    // runs rm
+    std::string rm_run;
+    bool yes = false, force = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "runs",
       "List the recorded runs: id, name, robot, gait, optimizer, evaluations, best fitness, best "
-      "speed, status (a run whose process died shows as 'running or killed' until resumed).");
+      "speed, status (a run whose process died shows as 'running or killed' until resumed). "
+      "--sort, --filter and --limit take the keys of runs --json.");
   AddDbOption(*cmd, o->db);
   cmd->add_flag("--json", o->json, "Print a JSON array of the runs");
-  cmd->callback([o, &status] {
+  cmd->add_option("--sort", o->sort,
+                  "Order by KEY (id, name, created, robot, best_fitness, best_speed_mps, "
+                  "evaluations, wall_s, ...); --sort=-KEY for the largest first");
+  cmd->add_option("--filter", o->filters,
+                  "KEY=VALUE: only runs whose KEY is VALUE (robot=darwin, status=finished, "
+                  "sweep_id=2); repeatable, all must hold");
+  cmd->add_option("--limit", o->limit, "At most N runs (after sorting and filtering)");
+  cmd->footer(
+      "Examples:\n"
+      "  # the five best runs\n"
+      "  evogait runs --sort=-best_fitness --limit 5\n"
+      "  # finished darwin runs\n"
+      "  evogait runs --filter robot=darwin --filter status=finished\n"
+      "  # remove run 3 and all it recorded\n"
+      "  evogait runs rm 3 --yes");
+  cmd->require_subcommand(0, 1);
+
+  CLI::App* rm = cmd->add_subcommand(
+      "rm",
+      "Remove a run and everything recorded of it (generations, individuals, checkpoints) in "
+      "one transaction; says how many individuals went with it. Needs --yes; a run still "
+      "'running or killed' also needs --force (its process may be writing it).");
+  rm->add_option("RUN", o->rm_run, "Run id")->required();
+  AddDbOption(*rm, o->db);
+  rm->add_flag("--yes", o->yes, "Remove it (without, nothing is removed)");
+  rm->add_flag("--force", o->force, "Also a run whose status is running (or killed)");
+  rm->callback([o, &status] {
+    const int64_t id = RunStore::ParseRunId(o->rm_run);
+    RunStore store(o->db, RunStore::Mode::kExisting);
+    const RunRecord run = store.Load(id);
+    if (!o->yes) {
+      throw std::invalid_argument(
+          fmt::format("runs rm: removes run {} ('{}', {} evaluations) from {} for good: add --yes",
+                      id, Printable(run.name), run.evaluations, o->db));
+    }
+    if (run.status == "running" && !o->force) {
+      throw std::invalid_argument(fmt::format(
+          "runs rm: run {} is running or was killed (its process may still be writing it): "
+          "add --force to remove it anyway",
+          id));
+    }
+    const int64_t individuals = store.RemoveRun(id);
+    std::cerr << fmt::format("removed run {} ('{}') and its {} individuals from {}\n", id,
+                             Printable(run.name), individuals, o->db);
+    status = 0;
+  });
+
+  cmd->callback([o, cmd, &status] {
+    if (!cmd->get_subcommands().empty()) return;  // runs rm did the work
     const RunStore store(o->db, RunStore::Mode::kExisting);
-    const std::vector<RunRecord> runs = store.Runs();
+    std::vector<RunRecord> runs = store.Runs();
+    std::vector<nlohmann::json> rows;
+    for (const RunRecord& r : runs) rows.push_back(RunRowJson(r));
+    const std::vector<std::string> keys = Keys(RunRowJson(RunRecord{}));
+    // Filters, then the order, then the limit; each key checked before anything is printed.
+    std::vector<size_t> order;
+    for (size_t i = 0; i < rows.size(); ++i) order.push_back(i);
+    for (const std::string& f : o->filters) {
+      const size_t eq = f.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw std::invalid_argument(fmt::format("--filter must be KEY=VALUE, got '{}'", f));
+      }
+      const std::string key = f.substr(0, eq), value = f.substr(eq + 1);
+      CheckKey("--filter", key, keys);
+      std::erase_if(order, [&](size_t i) { return Text(rows[i][key]) != value; });
+    }
+    if (!o->sort.empty()) {
+      const bool descending = o->sort[0] == '-';
+      const std::string key = descending ? o->sort.substr(1) : o->sort;
+      CheckKey("--sort", key, keys);
+      // Numbers by value, text by text, nulls last; ties keep the id order.
+      std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        const nlohmann::json &x = rows[a][key], &y = rows[b][key];
+        if (x.is_null() || y.is_null()) return !x.is_null() && y.is_null();
+        if (x.is_number() && y.is_number()) {
+          return descending ? x.get<double>() > y.get<double>() : x.get<double>() < y.get<double>();
+        }
+        return descending ? Text(x) > Text(y) : Text(x) < Text(y);
+      });
+    }
+    if (o->limit < 0) {
+      throw std::invalid_argument(fmt::format("--limit must be >= 0, got {}", o->limit));
+    }
+    if (o->limit > 0 && order.size() > static_cast<size_t>(o->limit)) order.resize(o->limit);
     if (o->json) {
       nlohmann::json j = nlohmann::json::array();
-      for (const RunRecord& r : runs) j.push_back(RunRowJson(r));
+      for (size_t i : order) j.push_back(rows[i]);
       std::cout << j.dump(2) << "\n";
     } else {
       // The name column as wide as the longest name (sweep runs carry their settings); names
       // and robots as a terminal can show them (a name is whatever the user gave).
       size_t w = 4;
-      for (const RunRecord& r : runs) w = std::max(w, Printable(r.name).size());
+      for (size_t i : order) w = std::max(w, Printable(runs[i].name).size());
       std::cout << fmt::format("{:>4}  {:<{}} {:<10} {:<14} {:<11} {:>6} {:>9} {:>8}  {}\n", "id",
                                "name", w, "robot", "gait", "optimizer", "evals", "best f", "m/s",
                                "status");
-      for (const RunRecord& r : runs) {
+      for (size_t i : order) {
+        const RunRecord& r = runs[i];
         std::cout << fmt::format(
             "{:>4}  {:<{}} {:<10} {:<14} {:<11} {:>6} {:>9.4f} {:>8.3f}  {}\n", r.id,
             Printable(r.name), w, Printable(r.robot), r.gait, r.optimizer, r.evaluations,

@@ -23,6 +23,12 @@ void AddShow(CLI::App& app, int& status) {
   cmd->add_option("RUN", o->run, "Run id (see evogait runs)")->required();
   AddDbOption(*cmd, o->db);
   cmd->add_flag("--json", o->json, "Print one JSON object");
+  cmd->footer(
+      "Examples:\n"
+      "  # run 3: configuration, summary, best genome\n"
+      "  evogait show 3\n"
+      "  # the same as JSON\n"
+      "  evogait show 3 --json");
   cmd->callback([o, &status] {
     const int64_t id = RunStore::ParseRunId(o->run);
     const RunStore store(o->db, RunStore::Mode::kExisting);

@@ -45,6 +45,12 @@ void AddStand(CLI::App& app, int& status) {
   cmd->add_flag("--check", o->check,
                 "Search nothing: hold the robot's own standing pose for --hold seconds and say "
                 "whether it stands (exit 0) or not (exit 1)");
+  cmd->footer(
+      "Examples:\n"
+      "  # a [standing] table for robot.toml\n"
+      "  evogait stand --model go1.xml\n"
+      "  # into a file\n"
+      "  evogait stand --robot darwin -o standing.toml");
   cmd->callback([o, &status] {
     if (o->stand.workers > MaxWorkers()) CheckWorkers(o->stand.workers, "--workers");
     const std::shared_ptr<const Robot> r = LoadChosenRobot(o->robot, "stand", "--robot");

@@ -86,6 +86,14 @@ void AddSweep(CLI::App& app, int& status) {
                 "Print {\"sweep_id\", \"runs\": [{\"run_id\", the grid's settings, \"seed\", "
                 "\"best_fitness\", ...}]} at the end; progress goes to stderr");
   AddMpiOptions(*cmd, o->mpi);
+  cmd->footer(
+      "Examples:\n"
+      "  # three settings, three seeds each\n"
+      "  evogait sweep --grid sigma0=0.05,0.1,0.3 --repeats 3 --budget 300\n"
+      "  # finish sweep 1\n"
+      "  evogait sweep --resume 1\n"
+      "  # its runs on 4 MPI ranks\n"
+      "  mpirun -np 5 --bind-to none evogait sweep --grid sigma0=0.05,0.1 --repeats 2 --mpi");
   cmd->callback([o, cmd, &status] {
     const std::unique_ptr<mpi::World> world = StartMpi(o->mpi);
     if (world && !world->root()) {

@@ -44,6 +44,12 @@ void AddTable(CLI::App& app, int& status) {
   cmd->add_option("--style", o->style, "seed002 or seed000")->required();
   cmd->add_option("--format", o->format, "markdown, latex or csv")->capture_default_str();
   cmd->add_option("--target", o->target, "The fitness to reach (seed002 default 2)");
+  cmd->footer(
+      "Examples:\n"
+      "  # seed 002's table of sweep 1\n"
+      "  evogait table --sweep 1 --style seed002\n"
+      "  # seed 000's tables of runs 3 to 8\n"
+      "  evogait table 3-8 --style seed000 --target 2 --format latex");
   cmd->callback([o, cmd, &status] {
     if (o->style != "seed002" && o->style != "seed000") {
       throw std::invalid_argument(

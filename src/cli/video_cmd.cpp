@@ -67,6 +67,12 @@ void AddVideo(CLI::App& app, int& status) {
   cmd->add_flag("--json", o->json,
                 "Print {\"path\", \"frames\", \"fps\", \"width\", \"height\", \"rank\", "
                 "\"fitness\" (the individual's), \"render_fps\", \"total_s\"} on stdout");
+  cmd->footer(
+      "Examples:\n"
+      "  # best.mp4 of run 3\n"
+      "  evogait video 3\n"
+      "  # the second best\n"
+      "  evogait video 3 --rank 2 -o second.mp4");
   cmd->callback([o, cmd, &status] {
     VideoOptions v;
     v.gif = o->gif;

@@ -142,4 +142,28 @@ void RunStore::MarkResumed(int64_t run_id) {
   t.Commit();
 }
 
+int64_t RunStore::RemoveRun(int64_t run_id) {
+  Transaction t(db_, path_);
+  int64_t individuals = 0;
+  {
+    Statement count(db_, path_, "SELECT count(*) FROM individuals WHERE run_id = ?");
+    count.Bind(1, run_id);
+    if (count.Step()) individuals = count.Int(0);
+  }
+  for (const char* sql :
+       {"DELETE FROM individuals WHERE run_id = ?", "DELETE FROM generations WHERE run_id = ?",
+        "DELETE FROM optimizer_stats WHERE run_id = ?",
+        "DELETE FROM checkpoints WHERE run_id = ?"}) {
+    Statement q(db_, path_, sql);
+    q.Bind(1, run_id).Run();
+  }
+  Statement q(db_, path_, "DELETE FROM runs WHERE id = ?");
+  q.Bind(1, run_id).Run();
+  if (sqlite3_changes(db_) != 1) {
+    throw std::invalid_argument(fmt::format("run {} is not in {}", run_id, path_));
+  }
+  t.Commit();
+  return individuals;
+}
+
 }  // namespace evogait

@@ -49,6 +49,12 @@ check bench-bad-optimizer 2 "$bin" bench optimizers functions --optimizers annea
 check bench-bad-dim 2 "$bin" bench optimizers functions --dim 1
 check throughput-help 0 "$bin" bench throughput --help
 check learn-help 0 "$bin" learn --help
+# The commands people start from end their --help with examples that run as written.
+for c in learn resume runs show export replay report video sweep table live stand evaluate; do
+  "$bin" $c --help >"$out" 2>&1
+  grep -q "^Examples:" "$out" && grep -q "^  evogait $c\|^  mpirun .*evogait $c\|^  echo .* | evogait $c" "$out" ||
+    { echo "FAIL $c --help has no examples"; fail=1; }
+done
 out=$(mktemp -d)
 cd "$out"  # learn records into ./evogait.db
 check learn-bad-robot 2 "$bin" learn --robot hexapod --out "$out/a"

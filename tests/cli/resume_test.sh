@@ -40,11 +40,45 @@ check runs 0 "$bin" runs --db "$db"
 grep -q "quadruped-oscillator-cmaes" "$out" || { echo "FAIL runs lists no run"; fail=1; }
 check runs-json 0 "$bin" runs --db "$db" --json
 [ "$(grep -c '"status": "finished"' "$out")" = 2 ] || { echo "FAIL runs --json status"; fail=1; }
+# Sorted, filtered, cut short.
+check runs-sort 0 "$bin" runs --db "$db" --sort=-id --json
+python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); assert [x["id"] for x in r] == [2, 1], r' "$out" ||
+  { echo "FAIL runs --sort=-id"; fail=1; }
+check runs-filter 0 "$bin" runs --db "$db" --filter seed=2 --json
+python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); assert [x["seed"] for x in r] == [2], r' "$out" ||
+  { echo "FAIL runs --filter seed=2"; fail=1; }
+check runs-limit 0 "$bin" runs --db "$db" --sort=-best_fitness --limit 1 --json
+python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); assert len(r) == 1, r' "$out" ||
+  { echo "FAIL runs --limit 1"; fail=1; }
+check runs-bad-sort 2 "$bin" runs --db "$db" --sort best_fitnes
+says runs-bad-sort "--sort: no key 'best_fitnes'; did you mean 'best_fitness'?"
+check runs-bad-filter 2 "$bin" runs --db "$db" --filter robot
+says runs-bad-filter "--filter must be KEY=VALUE, got 'robot'"
 check show 0 "$bin" show 1 --db "$db"
 grep -q "stop reason: Budget" "$out" || { echo "FAIL show stop reason"; fail=1; }
 check show-json 0 "$bin" show 2 --db "$db" --json
 grep -q '"genome_vector"' "$out" || { echo "FAIL show --json best genome"; fail=1; }
 check export-csv 0 "$bin" export 1 --db "$db" --format csv -o "$work/csv"
+# Files already there are kept unless --force; csv is the default format.
+check export-again 2 "$bin" export 1 --db "$db" -o "$work/csv"
+says export-again "-o: '$work/csv/generations.csv' exists; --force overwrites it"
+check export-force 0 "$bin" export 1 --db "$db" -o "$work/csv" --force
+check export-old-spelling 0 "$bin" export 1 --db "$db" --output "$work/csv2"
+[ -s "$work/csv2/individuals.csv" ] || { echo "FAIL export --output: no individuals.csv"; fail=1; }
+# runs rm: nothing without --yes; then the run and its individuals, the other run untouched.
+cp "$db" "$work/rm.db"
+check runs-rm-no 2 "$bin" runs rm 2 --db "$work/rm.db"
+says runs-rm-no "runs rm: removes run 2 ("
+[ "$(sqlite3 "$work/rm.db" "SELECT count(*) FROM runs")" = 2 ] || { echo "FAIL runs rm without --yes removed"; fail=1; }
+check runs-rm 0 "$bin" runs rm 2 --db "$work/rm.db" --yes
+says runs-rm "removed run 2 ("
+says runs-rm "and its 25 individuals"
+[ "$(sqlite3 "$work/rm.db" "SELECT count(*) FROM runs")" = 1 ] &&
+  [ "$(sqlite3 "$work/rm.db" "SELECT count(*) FROM individuals WHERE run_id = 2")" = 0 ] &&
+  [ "$(sqlite3 "$work/rm.db" "SELECT count(*) FROM individuals WHERE run_id = 1")" = 25 ] ||
+  { echo "FAIL runs rm"; fail=1; }
+check runs-rm-gone 2 "$bin" runs rm 2 --db "$work/rm.db" --yes
+says runs-rm-gone "run 2 is not in"
 [ "$(wc -l <"$work/csv/individuals.csv")" = 26 ] || { echo "FAIL export individuals.csv"; fail=1; }
 [ -s "$work/csv/generations.csv" ] || { echo "FAIL export generations.csv"; fail=1; }
 # Every row as wide as the header: per-foot and per-servo lists are columns of their own

@@ -1,5 +1,6 @@
 #include "evogait/store/store.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -201,6 +202,33 @@ TEST(StoreTest, AGenerationRoundTripsBitForBit) {
   EXPECT_EQ(store.Load(id).status, "running");
   store.FinishRun(id, {}, "Interrupted");
   EXPECT_EQ(store.Runs().at(0).status, "interrupted");
+}
+
+TEST(StoreTest, RemovingARunTakesEverythingOfItAndNothingElse) {
+  const std::string path = FreshPath("remove");
+  RunStore store(path);
+  const int64_t a = store.BeginRun(Start());
+  const int64_t b = store.BeginRun(Start());
+  FakeGeneration(1).Record(store, a);
+  FakeGeneration(2).Record(store, a);
+  FakeGeneration(1).Record(store, b);
+  EXPECT_EQ(store.RemoveRun(a), 4);
+  EXPECT_EQ(ErrorOf([&] { store.Load(a); }), fmt::format("run 1 is not in {}", path));
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  for (const char* table : {"individuals", "generations", "optimizer_stats", "checkpoints"}) {
+    sqlite3_stmt* st = nullptr;
+    const std::string sql = fmt::format("SELECT count(*) FROM {} WHERE run_id = 1", table);
+    ASSERT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+    EXPECT_EQ(sqlite3_column_int64(st, 0), 0) << table;
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(db);
+  ASSERT_EQ(store.Runs().size(), 1u);
+  EXPECT_EQ(store.Individuals(b).size(), 2u);
+  EXPECT_EQ(store.Checkpoint(b).generation, 1);
+  EXPECT_EQ(ErrorOf([&] { store.RemoveRun(a); }), fmt::format("run 1 is not in {}", path));
 }
 
 TEST(StoreTest, TheLastGenerationMarksTheRunFinishedInItsOwnTransaction) {

@@ -58,6 +58,10 @@ class RunStore {
   void FinishRun(int64_t run_id, const nlohmann::json& summary, const std::string& stop_reason);
   // A run taken up again by `evogait resume`: status back to "running".
   void MarkResumed(int64_t run_id);
+  // Removes a run and everything recorded of it (generations, individuals, optimizer stats,
+  // checkpoints) in one transaction; returns how many individuals went with it. Throws
+  // std::invalid_argument "run 7 is not in evogait.db" for an unknown id.
+  int64_t RemoveRun(int64_t run_id);
 
   // Throws std::invalid_argument "run 7 is not in evogait.db" for an unknown id.
   RunRecord Load(int64_t run_id) const;
