@@ -78,6 +78,7 @@ nlohmann::json RunRowJson(const RunRecord& r) {
           {"status", r.status},
           {"stop_reason", r.stop_reason},
           {"sweep_id", r.sweep_id ? nlohmann::json(*r.sweep_id) : nlohmann::json()},
+          {"tags", r.tags},
           {"version", r.version}};
 }
 

@@ -46,9 +46,9 @@ void AddRuns(CLI::App& app, int& status) {
     std::string sort;
     std::vector<std::string> filters;
     int64_t limit = 0;
-    // runs rm
-    std::string rm_run;
-    bool yes = false, force = false;
+    // runs rm, runs tag
+    std::string rm_run, tag_run, tag;
+    bool yes = false, force = false, untag = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -63,7 +63,7 @@ void AddRuns(CLI::App& app, int& status) {
                   "evaluations, wall_s, ...); --sort=-KEY for the largest first");
   cmd->add_option("--filter", o->filters,
                   "KEY=VALUE: only runs whose KEY is VALUE (robot=darwin, status=finished, "
-                  "sweep_id=2); repeatable, all must hold");
+                  "sweep_id=2, tags=baseline: a tag among its tags); repeatable, all must hold");
   cmd->add_option("--limit", o->limit, "At most N runs (after sorting and filtering)");
   cmd->footer(
       "Examples:\n"
@@ -72,7 +72,9 @@ void AddRuns(CLI::App& app, int& status) {
       "  # finished darwin runs\n"
       "  evogait runs --filter robot=darwin --filter status=finished\n"
       "  # remove run 3 and all it recorded\n"
-      "  evogait runs rm 3 --yes");
+      "  evogait runs rm 3 --yes\n"
+      "  # tag run 3, then list the runs tagged so\n"
+      "  evogait runs tag 3 baseline && evogait runs --filter tags=baseline");
   cmd->require_subcommand(0, 1);
 
   CLI::App* rm = cmd->add_subcommand(
@@ -105,8 +107,25 @@ void AddRuns(CLI::App& app, int& status) {
     status = 0;
   });
 
+  CLI::App* tag = cmd->add_subcommand(
+      "tag", "Tag a run (runs shows tags in --json; --filter tags=TAG keeps the runs with it)");
+  tag->add_option("RUN", o->tag_run, "Run id")->required();
+  tag->add_option("TAG", o->tag, "1 to 64 characters, no spaces")->required();
+  AddDbOption(*tag, o->db);
+  tag->add_flag("--remove", o->untag, "Take the tag off instead");
+  tag->callback([o, &status] {
+    const int64_t id = RunStore::ParseRunId(o->tag_run);
+    RunStore store(o->db, RunStore::Mode::kExisting);
+    const bool changed = store.TagRun(id, o->tag, o->untag);
+    std::cerr << fmt::format("run {} {} '{}'\n", id,
+                             o->untag ? (changed ? "untagged" : "did not have the tag")
+                                      : (changed ? "tagged" : "already tagged"),
+                             Printable(o->tag));
+    status = 0;
+  });
+
   cmd->callback([o, cmd, &status] {
-    if (!cmd->get_subcommands().empty()) return;  // runs rm did the work
+    if (!cmd->get_subcommands().empty()) return;  // runs rm or runs tag did the work
     const RunStore store(o->db, RunStore::Mode::kExisting);
     std::vector<RunRecord> runs = store.Runs();
     std::vector<nlohmann::json> rows;
@@ -122,7 +141,15 @@ void AddRuns(CLI::App& app, int& status) {
       }
       const std::string key = f.substr(0, eq), value = f.substr(eq + 1);
       CheckKey("--filter", key, keys);
-      std::erase_if(order, [&](size_t i) { return Text(rows[i][key]) != value; });
+      // A list (tags) holds VALUE; anything else reads VALUE.
+      std::erase_if(order, [&](size_t i) {
+        const nlohmann::json& v = rows[i][key];
+        if (v.is_array()) {
+          return std::none_of(v.begin(), v.end(),
+                              [&](const nlohmann::json& x) { return Text(x) == value; });
+        }
+        return Text(v) != value;
+      });
     }
     if (!o->sort.empty()) {
       const bool descending = o->sort[0] == '-';

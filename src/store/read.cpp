@@ -93,7 +93,9 @@ RunRecord RunStore::Load(int64_t run_id) const {
   Statement q(db_, path_, sql.c_str());
   q.Bind(1, run_id);
   if (!q.Step()) throw std::invalid_argument(fmt::format("run {} is not in {}", run_id, path_));
-  return ReadRun(q, true);
+  std::vector<RunRecord> run = {ReadRun(q, true)};
+  ReadTags(&run);
+  return std::move(run[0]);
 }
 
 std::vector<RunRecord> RunStore::Runs() const {
@@ -101,6 +103,7 @@ std::vector<RunRecord> RunStore::Runs() const {
   Statement q(db_, path_, sql.c_str());
   std::vector<RunRecord> runs;
   while (q.Step()) runs.push_back(ReadRun(q, false));
+  ReadTags(&runs);
   return runs;
 }
 

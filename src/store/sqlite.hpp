@@ -75,6 +75,11 @@ class Transaction {
 
 // The schema of a new database (src/store/schema.sql, compiled in).
 extern const char* const kSchema;
+// The tags of runs (`runs tag`): a table made when the first tag is given, so that databases
+// of evogait versions before it need no new schema version.
+inline constexpr const char* kTagsTable =
+    "CREATE TABLE IF NOT EXISTS tags (run_id INTEGER NOT NULL REFERENCES runs(id), tag TEXT NOT "
+    "NULL, position INTEGER NOT NULL, PRIMARY KEY (run_id, tag))";
 
 // Now in UTC, ISO 8601 ("2026-12-17T18:42:00Z").
 std::string Now();

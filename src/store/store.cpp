@@ -145,6 +145,23 @@ void RunStore::CheckRun(int64_t run_id) const {
   if (q.Int(0) == 0) throw std::invalid_argument(fmt::format("run {} is not in {}", run_id, path_));
 }
 
+bool RunStore::HasTags() const {
+  Statement q(db_, path_,
+              "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'tags'");
+  q.Step();
+  return q.Int(0) == 1;
+}
+
+void RunStore::ReadTags(std::vector<RunRecord>* runs) const {
+  if (runs->empty() || !HasTags()) return;
+  Statement q(db_, path_, "SELECT run_id, tag FROM tags ORDER BY run_id, position");
+  while (q.Step()) {
+    for (RunRecord& r : *runs) {
+      if (r.id == q.Int(0)) r.tags.push_back(q.Text(1));
+    }
+  }
+}
+
 int64_t RunStore::ParseRunId(const std::string& text) {
   size_t used = 0;
   int64_t id = 0;

@@ -1,6 +1,7 @@
 // The run database's writes: a run begun, one transaction per generation, the end of a run.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "evogait/core/version.hpp"
@@ -157,6 +158,10 @@ int64_t RunStore::RemoveRun(int64_t run_id) {
     Statement q(db_, path_, sql);
     q.Bind(1, run_id).Run();
   }
+  if (HasTags()) {
+    Statement tags(db_, path_, "DELETE FROM tags WHERE run_id = ?");
+    tags.Bind(1, run_id).Run();
+  }
   Statement q(db_, path_, "DELETE FROM runs WHERE id = ?");
   q.Bind(1, run_id).Run();
   if (sqlite3_changes(db_) != 1) {
@@ -164,6 +169,28 @@ int64_t RunStore::RemoveRun(int64_t run_id) {
   }
   t.Commit();
   return individuals;
+}
+
+bool RunStore::TagRun(int64_t run_id, const std::string& tag, bool remove) {
+  const bool bad_char = std::any_of(tag.begin(), tag.end(), [](char c) {
+    return static_cast<unsigned char>(c) <= ' ' || c == 0x7f;
+  });
+  if (tag.empty() || tag.size() > 64 || bad_char) {
+    throw std::invalid_argument(
+        fmt::format("TAG must be 1 to 64 characters without spaces or control characters, got {}",
+                    nlohmann::json(tag).dump()));
+  }
+  Transaction t(db_, path_);
+  CheckRun(run_id);
+  store::Exec(db_, path_, store::kTagsTable);
+  Statement q(db_, path_,
+              remove ? "DELETE FROM tags WHERE run_id = ? AND tag = ?"
+                     : "INSERT OR IGNORE INTO tags (run_id, tag, position) VALUES (?, ?, "
+                       "(SELECT count(*) FROM tags WHERE run_id = ?1))");
+  q.Bind(1, run_id).Bind(2, tag).Run();
+  const bool changed = sqlite3_changes(db_) > 0;
+  t.Commit();
+  return changed;
 }
 
 }  // namespace evogait

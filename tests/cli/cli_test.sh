@@ -50,11 +50,14 @@ check bench-bad-dim 2 "$bin" bench optimizers functions --dim 1
 check throughput-help 0 "$bin" bench throughput --help
 check learn-help 0 "$bin" learn --help
 # The commands people start from end their --help with examples that run as written.
+help_file=$(mktemp)
 for c in learn resume runs show export replay report video sweep table live stand evaluate; do
-  "$bin" $c --help >"$out" 2>&1
-  grep -q "^Examples:" "$out" && grep -q "^  evogait $c\|^  mpirun .*evogait $c\|^  echo .* | evogait $c" "$out" ||
+  "$bin" $c --help >"$help_file" 2>&1
+  grep -q "^Examples:" "$help_file" &&
+    grep -q "^  evogait $c\|^  mpirun .*evogait $c\|^  echo .* | evogait $c" "$help_file" ||
     { echo "FAIL $c --help has no examples"; fail=1; }
 done
+rm -f "$help_file"
 out=$(mktemp -d)
 cd "$out"  # learn records into ./evogait.db
 check learn-bad-robot 2 "$bin" learn --robot hexapod --out "$out/a"

@@ -79,6 +79,14 @@ says runs-rm "and its 25 individuals"
   { echo "FAIL runs rm"; fail=1; }
 check runs-rm-gone 2 "$bin" runs rm 2 --db "$work/rm.db" --yes
 says runs-rm-gone "run 2 is not in"
+# runs tag, and --filter on it.
+check runs-tag 0 "$bin" runs tag 1 baseline --db "$work/rm.db"
+says runs-tag "run 1 tagged 'baseline'"
+check runs-tag-filter 0 "$bin" runs --db "$work/rm.db" --filter tags=baseline --json
+python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); assert [x["tags"] for x in r] == [["baseline"]], r' "$out" ||
+  { echo "FAIL runs --filter tags=baseline"; fail=1; }
+check runs-tag-bad 2 "$bin" runs tag 1 "a b" --db "$work/rm.db"
+says runs-tag-bad 'TAG must be 1 to 64 characters without spaces or control characters, got "a b"'
 [ "$(wc -l <"$work/csv/individuals.csv")" = 26 ] || { echo "FAIL export individuals.csv"; fail=1; }
 [ -s "$work/csv/generations.csv" ] || { echo "FAIL export generations.csv"; fail=1; }
 # Every row as wide as the header: per-foot and per-servo lists are columns of their own

@@ -231,6 +231,29 @@ TEST(StoreTest, RemovingARunTakesEverythingOfItAndNothingElse) {
   EXPECT_EQ(ErrorOf([&] { store.RemoveRun(a); }), fmt::format("run 1 is not in {}", path));
 }
 
+TEST(StoreTest, TagsAreKeptInTheOrderGivenAndGoWithTheirRun) {
+  const std::string path = FreshPath("tags");
+  RunStore store(path);
+  const int64_t a = store.BeginRun(Start());
+  const int64_t b = store.BeginRun(Start());
+  EXPECT_TRUE(store.Runs().at(0).tags.empty());  // no tags table yet
+  EXPECT_TRUE(store.TagRun(a, "baseline"));
+  EXPECT_TRUE(store.TagRun(a, "paper-fig3"));
+  EXPECT_FALSE(store.TagRun(a, "baseline"));
+  EXPECT_TRUE(store.TagRun(b, "baseline"));
+  EXPECT_EQ(store.Load(a).tags, (std::vector<std::string>{"baseline", "paper-fig3"}));
+  EXPECT_EQ(store.Runs().at(1).tags, (std::vector<std::string>{"baseline"}));
+  EXPECT_TRUE(store.TagRun(a, "baseline", /*remove=*/true));
+  EXPECT_FALSE(store.TagRun(a, "baseline", /*remove=*/true));
+  EXPECT_EQ(store.Load(a).tags, (std::vector<std::string>{"paper-fig3"}));
+  EXPECT_EQ(ErrorOf([&] { store.TagRun(a, "two words"); }),
+            "TAG must be 1 to 64 characters without spaces or control characters, got \"two "
+            "words\"");
+  EXPECT_EQ(ErrorOf([&] { store.TagRun(9, "x"); }), fmt::format("run 9 is not in {}", path));
+  store.RemoveRun(b);
+  EXPECT_EQ(store.Load(a).tags, (std::vector<std::string>{"paper-fig3"}));
+}
+
 TEST(StoreTest, TheLastGenerationMarksTheRunFinishedInItsOwnTransaction) {
   const std::string path = FreshPath("stop");
   RunStore store(path);

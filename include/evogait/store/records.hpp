@@ -42,7 +42,8 @@ struct RunRecord {
   std::string model_text, toml_text;  // the robot as loaded (toml_text empty: --model)
   int64_t generations = 0, evaluations = 0, episodes = 0;
   double best_fitness = 0, best_speed_mps = 0, wall_s = 0;  // 0 before the first generation
-  nlohmann::json summary;  // `learn --json`'s object once finished; null before
+  nlohmann::json summary;         // `learn --json`'s object once finished; null before
+  std::vector<std::string> tags;  // `runs tag`, in the order given
   // Not columns of the runs table.
   std::vector<GenerationStats> log;
   std::optional<IndividualRecord> best;

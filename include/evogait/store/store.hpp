@@ -62,6 +62,12 @@ class RunStore {
   // checkpoints) in one transaction; returns how many individuals went with it. Throws
   // std::invalid_argument "run 7 is not in evogait.db" for an unknown id.
   int64_t RemoveRun(int64_t run_id);
+  // Adds `tag` to a run (again: no change), or removes it; returns whether anything changed.
+  // Tags live in a table of their own, made when the first is given, so that a database
+  // stays readable by an evogait that has none. Throws std::invalid_argument for an unknown
+  // run, or a tag that is empty, longer than 64 characters or holds spaces or control
+  // characters.
+  bool TagRun(int64_t run_id, const std::string& tag, bool remove = false);
 
   // Throws std::invalid_argument "run 7 is not in evogait.db" for an unknown id.
   RunRecord Load(int64_t run_id) const;
@@ -83,6 +89,8 @@ class RunStore {
 
  private:
   void CheckRun(int64_t run_id) const;
+  bool HasTags() const;  // the tags table exists
+  void ReadTags(std::vector<RunRecord>* runs) const;
 
   std::string path_;
   sqlite3* db_ = nullptr;
