@@ -296,6 +296,9 @@ nlohmann::json LearnConfig::ToJson() const {
   if (max_episode != kDefaultMaxEpisode) j["max_episode"] = max_episode;
   // Recorded only when set, so that the records of runs without it stay as they were.
   if (episode.ramp > 0) j["episode"]["ramp"] = episode.ramp;
+  // A duration not given is the robot's, which the run's "resolved" block records as
+  // episode_s: one value for the one idea.
+  if (!episode_duration_set) j["episode"].erase("duration");
   if (episode.quantize) j["episode"]["quantize"] = true;
   if (episode.latency > 0) j["episode"]["latency"] = episode.latency;
   if (episode.sequential) j["episode"]["updates"] = "sequential";
@@ -318,7 +321,8 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
   c.gait_settings = j.at("gait_settings");
   c.fitness_settings = j.at("fitness_settings");
   const nlohmann::json& e = j.at("episode");
-  c.episode.duration = e.at("duration").get<double>();
+  // Absent: not given, the robot's own (the run's "resolved" block holds the one it ran).
+  c.episode.duration = e.value("duration", EpisodeSettings{}.duration);
   c.episode.control_dt = e.at("control_dt").get<double>();
   c.episode.settle = e.at("settle").get<double>();
   c.episode.stop_on_fall = e.at("stop_on_fall").get<bool>();

@@ -94,6 +94,22 @@ TEST(LearnConfigTest, JsonRoundTripKeepsEverySetting) {
             "--set: episode.ramp must be in [0, 60] s, got 61");
 }
 
+// A duration not given is not recorded beside the one the run resolved (the robot's): a
+// record says one value per idea. Records that hold the unused default read the same.
+TEST(LearnConfigTest, AnEpisodeDurationNotGivenIsNotRecorded) {
+  LearnConfig c;
+  c.robot = "quadruped";
+  EXPECT_FALSE(c.ToJson()["episode"].contains("duration"));
+  EXPECT_FALSE(LearnConfig::FromJson(c.ToJson()).episode_duration_set);
+  EXPECT_EQ(LearnConfig::FromJson(c.ToJson()).episode.duration, EpisodeSettings{}.duration);
+  nlohmann::json old = c.ToJson();
+  old["episode"]["duration"] = 10.0;  // as evogait recorded it before
+  EXPECT_EQ(LearnConfig::FromJson(old).ToJson(), c.ToJson());
+  c.Set("episode.duration=3");
+  EXPECT_EQ(c.ToJson()["episode"]["duration"], 3.0);
+  EXPECT_EQ(LearnConfig::FromJson(c.ToJson()).episode.duration, 3.0);
+}
+
 // The hardware's effects on the commands are recorded only when set, and read back.
 TEST(LearnConfigTest, HardwareEffectsRoundTripAndAreChecked) {
   LearnConfig c = Tiny(3);
