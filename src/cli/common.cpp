@@ -274,9 +274,7 @@ std::unique_ptr<mpi::World> StartMpi(const MpiOptions& o) {
     if (o.no_work_on_root) throw std::invalid_argument("--mpi-no-work-on-root needs --mpi");
     return nullptr;
   }
-  if (!(o.timeout_s > 0)) {
-    throw std::invalid_argument(fmt::format("--mpi-timeout must be > 0 s, got {}", o.timeout_s));
-  }
+  mpi::CheckSettings(o.Settings(0));  // before MPI starts: every rank refuses alike
   return std::make_unique<mpi::World>("--mpi");
 }
 

@@ -427,6 +427,13 @@ struct Evaluator::Impl {
     world.message_s_ += SecondsSince(t0);
   }
 
+  // Threads evaluating over every rank, as far as the ranks have said.
+  int AllThreads() const {
+    int all = local ? local->size() : 0;
+    for (int r = 1; r < world.size(); ++r) all += threads[static_cast<size_t>(r)];
+    return all;
+  }
+
   // How long rank 0 may sleep between looks at the network. While the batch still has genomes
   // to hand out, every rank holds one waiting beside its threads, so a result read late stalls
   // nobody: a tenth of an evaluation is safe. At the batch's end each answer is awaited.
@@ -519,8 +526,7 @@ struct Evaluator::Impl {
       // threads (waiting there while its threads finish) only while the batch has more left
       // than there are threads to run it, so that no rank sits idle at the batch's end while
       // another still holds a queue.
-      int all_threads = local ? local->size() : 0;
-      for (int r = 1; r < world.size(); ++r) all_threads += threads[static_cast<size_t>(r)];
+      const int all_threads = AllThreads();
       auto may_take = [&](int held_now, int own_threads) {
         return held_now < own_threads ||
                (held_now == own_threads && static_cast<int>(n - next) > all_threads);
@@ -588,9 +594,7 @@ struct Evaluator::Impl {
         }
       }
     }
-    int all_threads = local ? local->size() : 0;
-    for (int r = 1; r < world.size(); ++r) all_threads += threads[static_cast<size_t>(r)];
-    if (n > 0) eval_s = SecondsSince(started) * all_threads / static_cast<double>(n);
+    if (n > 0) eval_s = SecondsSince(started) * AllThreads() / static_cast<double>(n);
     return results;
   }
 };

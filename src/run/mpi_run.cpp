@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -30,7 +31,42 @@ uint64_t Fnv1a(const void* data, size_t n, uint64_t h = 1469598103934665603ull) 
   return h;
 }
 
-constexpr char kError[] = "error: ";
+constexpr std::string_view kError = "error: ";
+
+// The run as the store records it, and the threads per rank: what the other ranks rebuild it
+// from.
+nlohmann::json RunTexts(const ResolvedRun& run, int workers) {
+  return {{"config", run.ConfigJson()},
+          {"workers", workers},
+          {"robot", run.robot().name()},
+          {"model_text", run.robot().model_text()},
+          {"toml_text", run.robot().toml_text()}};
+}
+
+ResolvedRun ResolveTexts(const nlohmann::json& j) {
+  LearnConfig config = LearnConfig::FromJson(j.at("config"));
+  config.workers = j.at("workers").get<int>();
+  return Resolve(config, RobotFromTexts(j.at("robot").get<std::string>(),
+                                        j.at("model_text").get<std::string>(),
+                                        j.at("toml_text").get<std::string>()));
+}
+
+// A rank's answer to a run: its fingerprint, or "error: WHY". Throws std::invalid_argument
+// unless it is rank 0's own; `what` names the run ("the run", "run 3").
+void CheckAnswer(int rank, const std::string& answer, const std::string& mine,
+                 const std::string& what) {
+  if (answer.rfind(kError, 0) == 0) {
+    throw std::invalid_argument(fmt::format("--mpi: rank {} could not load {}: {}", rank, what,
+                                            answer.substr(kError.size())));
+  }
+  if (answer != mine) {
+    throw std::invalid_argument(fmt::format(
+        "--mpi: rank {} rebuilt a different robot or task from rank 0's files ({} against "
+        "rank 0's {}): every node must run the same evogait and MuJoCo and see the same mesh "
+        "files",
+        rank, answer, mine));
+  }
+}
 
 }  // namespace
 
@@ -47,26 +83,11 @@ std::string RunFingerprint(const ResolvedRun& run) {
 }
 
 void ShareRun(mpi::World& world, const ResolvedRun& run, int workers) {
-  const nlohmann::json shared = {{"config", run.ConfigJson()},
-                                 {"workers", workers},
-                                 {"robot", run.robot().name()},
-                                 {"model_text", run.robot().model_text()},
-                                 {"toml_text", run.robot().toml_text()}};
-  world.Share(shared.dump());
+  world.Share(RunTexts(run, workers).dump());
   const std::string mine = RunFingerprint(run);
   const std::vector<std::string> all = world.Gather(mine);
   for (size_t r = 1; r < all.size(); ++r) {
-    if (all[r].rfind(kError, 0) == 0) {
-      throw std::invalid_argument(
-          fmt::format("--mpi: rank {} could not load the run: {}", r, all[r].substr(7)));
-    }
-    if (all[r] != mine) {
-      throw std::invalid_argument(fmt::format(
-          "--mpi: rank {} rebuilt a different robot or task from rank 0's files ({} against "
-          "rank 0's {}): every node must run the same evogait and MuJoCo and see the same mesh "
-          "files",
-          r, all[r], mine));
-    }
+    CheckAnswer(static_cast<int>(r), all[r], mine, "the run");
   }
 }
 
@@ -81,13 +102,8 @@ int ServeRun(mpi::World& world) {
   std::string answer;
   mpi::Settings settings;
   try {
-    const nlohmann::json j = nlohmann::json::parse(shared);
-    settings.workers = j.at("workers").get<int>();
-    const LearnConfig config = LearnConfig::FromJson(j.at("config"));
-    run = std::make_unique<ResolvedRun>(Resolve(
-        config,
-        RobotFromTexts(j.at("robot").get<std::string>(), j.at("model_text").get<std::string>(),
-                       j.at("toml_text").get<std::string>())));
+    run = std::make_unique<ResolvedRun>(ResolveTexts(nlohmann::json::parse(shared)));
+    settings.workers = run->config.workers;
     answer = RunFingerprint(*run);
   } catch (const std::exception& e) {
     answer = std::string(kError) + e.what();
@@ -229,30 +245,16 @@ SweepOutcome RunSweepMpi(mpi::World& world, RunStore& store, int64_t sweep_id,
                         {"loop", job->checkpoint.loop}};
         }
         const ResolvedRun& run = job->run;
-        world.Post(r, kJob,
-                   Pack({{"config", run.ConfigJson()},
-                         {"workers", run.config.workers},
-                         {"robot", run.robot().name()},
-                         {"model_text", run.robot().model_text()},
-                         {"toml_text", run.robot().toml_text()},
-                         {"checkpoint", checkpoint}}));
+        nlohmann::json texts = RunTexts(run, run.config.workers);
+        texts["checkpoint"] = std::move(checkpoint);
+        world.Post(r, kJob, Pack(texts));
         active[r] = {job->index, rec.run_id, RunFingerprint(run), Clock::now()};
         say(fmt::format("sweep {}: run {} learns on rank {}", sweep_id, rec.run_id, r));
         break;
       }
       case kStarted: {
         const Active& a = active.at(r);
-        if (m->bytes.rfind(kError, 0) == 0) {
-          throw std::invalid_argument(fmt::format("--mpi: rank {} could not load run {}: {}", r,
-                                                  a.run_id, m->bytes.substr(7)));
-        }
-        if (m->bytes != a.fingerprint) {
-          throw std::invalid_argument(fmt::format(
-              "--mpi: rank {} rebuilt a different robot or task from rank 0's files ({} against "
-              "rank 0's {}): every node must run the same evogait and MuJoCo and see the same "
-              "mesh files",
-              r, m->bytes, a.fingerprint));
-        }
+        CheckAnswer(r, m->bytes, a.fingerprint, fmt::format("run {}", a.run_id));
         break;
       }
       case kGeneration: {
@@ -298,12 +300,7 @@ int ServeSweep(mpi::World& world) {
       const nlohmann::json job = Unpack(m->bytes);
       std::unique_ptr<ResolvedRun> run;
       try {
-        LearnConfig config = LearnConfig::FromJson(job.at("config"));
-        config.workers = job.at("workers").get<int>();
-        run = std::make_unique<ResolvedRun>(
-            Resolve(config, RobotFromTexts(job.at("robot").get<std::string>(),
-                                           job.at("model_text").get<std::string>(),
-                                           job.at("toml_text").get<std::string>())));
+        run = std::make_unique<ResolvedRun>(ResolveTexts(job));
         world.Post(0, kStarted, RunFingerprint(*run));
       } catch (const std::exception& e) {
         // Rank 0 refuses the sweep and finishes the world: Next throws Stopped.

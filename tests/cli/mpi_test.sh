@@ -68,9 +68,9 @@ wait_generations() {
   done
   return 1
 }
-# rank_pid N: the process of rank N of the job started last.
+# rank_pid N DB: the process of rank N of the job writing $work/DB.db.
 rank_pid() {
-  for p in $(pgrep -f "evogait learn .*--db $work/$2.db"); do
+  for p in $(pgrep -f "evogait [a-z]* .*--db $work/$2.db"); do
     [ "$(tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -x "OMPI_COMM_WORLD_RANK=$1")" ] &&
       { echo "$p"; return; }
   done
@@ -140,10 +140,7 @@ long_grid=(--grid sigma0=0.05,0.1 --repeats 2 --budget 120 --set episode.duratio
 "${mpirun[@]}" -np 3 "$bin" sweep "${long_grid[@]}" --mpi --db "$work/lsweep.db" >/dev/null 2>&1 &
 job=$!
 if wait_generations "$work/lsweep.db" 3; then
-  for p in $(pgrep -f "evogait sweep .*--db $work/lsweep.db"); do
-    tr '\0' '\n' <"/proc/$p/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=2" &&
-      kill -KILL "$p"
-  done
+  kill -KILL "$(rank_pid 2 lsweep)"
 fi
 wait $job
 [ $? -ne 0 ] || { echo "FAIL sweep-die: the job exited 0"; fail=1; }
