@@ -44,6 +44,9 @@ find_package(tinyxml2 REQUIRED)
 find_package(SQLite3 REQUIRED)
 # Offscreen rendering for `evogait video` (EGL surfaceless, no X server).
 find_package(OpenGL REQUIRED COMPONENTS EGL)
+# `evogait dashboard` serves HTTP with cpp-httplib (libcpp-httplib-dev: no CMake config).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # The report viewer (web/) is bundled with npm at build time and compiled into the library.
 find_program(EVOGAIT_NPM npm REQUIRED)
 find_program(EVOGAIT_NODE node REQUIRED)
@@ -142,6 +145,7 @@ add_library(evogait
   src/run/mpi_run.cpp
   src/report/report.cpp
   src/report/video.cpp
+  src/report/dashboard.cpp
   ${EVOGAIT_VIEWER_CPP}
 )
 target_include_directories(evogait PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -152,7 +156,7 @@ set(EVOGAIT_PCH <nlohmann/json.hpp> <fmt/format.h> <string> <vector> <memory> <a
 target_precompile_headers(evogait PRIVATE ${EVOGAIT_PCH})
 target_link_libraries(evogait PUBLIC nlohmann_json::nlohmann_json mujoco::mujoco Eigen3::Eigen
                       PRIVATE fmt::fmt tomlplusplus::tomlplusplus SQLite::SQLite3
-                              OpenGL::EGL tinyxml2::tinyxml2)
+                              OpenGL::EGL tinyxml2::tinyxml2 PkgConfig::HTTPLIB)
 # MPI (OpenMPI: libopenmpi-dev, openmpi-bin) for `--mpi`, built whenever it is found; without
 # it `--mpi` says so.
 option(EVOGAIT_WITH_MPI "Build the MPI evaluator when MPI is found" ON)
@@ -237,6 +241,7 @@ add_executable(evogait_cli
   src/cli/robot_cmd.cpp
   src/cli/common.cpp
   src/cli/report_cmd.cpp
+  src/cli/dashboard_cmd.cpp
   src/cli/video_cmd.cpp
   src/cli/bench_cmd.cpp
   src/cli/bench_getup_cmd.cpp
@@ -309,6 +314,7 @@ if(EVOGAIT_BUILD_TESTS)
     tests/eval/stand_test.cpp
     tests/store/store_test.cpp
     tests/report/report_test.cpp
+    tests/report/dashboard_test.cpp
     tests/run/sweep_test.cpp
     tests/store/table_test.cpp
     tests/run/task_test.cpp
@@ -326,7 +332,7 @@ if(EVOGAIT_BUILD_TESTS)
   )
   add_executable(evogait_tests ${EVOGAIT_TESTS})
   target_link_libraries(evogait_tests PRIVATE evogait evogait_bench Eigen3::Eigen fmt::fmt
-                        mujoco::mujoco SQLite::SQLite3 GTest::gtest_main)
+                        mujoco::mujoco SQLite::SQLite3 PkgConfig::HTTPLIB GTest::gtest_main)
   target_precompile_headers(evogait_tests PRIVATE ${EVOGAIT_PCH} <gtest/gtest.h>)
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
     target_compile_options(evogait_tests PRIVATE -O1)
@@ -389,6 +395,14 @@ if(EVOGAIT_BUILD_TESTS)
   add_test(NAME report_browser
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/browser_test.sh $<TARGET_FILE:evogait_cli>
                    ${EVOGAIT_NODE} ${CMAKE_BINARY_DIR}/test-artifacts/report)
+  # The report's charts alone (hover, zoom, log y, smoothing, legend, export) in chromium.
+  add_test(NAME report_charts
+           COMMAND ${EVOGAIT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/charts_test.mjs
+                   ${CMAKE_BINARY_DIR}/test-artifacts/charts.png)
+  # The dashboard while a run learns into its database, in headless chromium.
+  add_test(NAME report_dashboard
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/dashboard_test.sh $<TARGET_FILE:evogait_cli>
+                   ${EVOGAIT_NODE} ${CMAKE_BINARY_DIR}/test-artifacts/dashboard)
   add_test(NAME video
            COMMAND ${EVOGAIT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/report/video_test.mjs
                    $<TARGET_FILE:evogait_cli> ${CMAKE_BINARY_DIR}/test-work/video)

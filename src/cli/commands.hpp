@@ -18,6 +18,7 @@ void AddExport(CLI::App& app, int& status);
 void AddReplay(CLI::App& app, int& status);
 void AddEvaluate(CLI::App& app, int& status);
 void AddReport(CLI::App& app, int& status);
+void AddDashboard(CLI::App& app, int& status);
 void AddVideo(CLI::App& app, int& status);
 void AddSweep(CLI::App& app, int& status);
 void AddTable(CLI::App& app, int& status);

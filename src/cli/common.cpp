@@ -59,29 +59,6 @@ std::string StatusText(const RunRecord& r) {
   return r.status == "running" ? "running or killed" : r.status;
 }
 
-nlohmann::json RunRowJson(const RunRecord& r) {
-  return {{"id", r.id},
-          {"name", r.name},
-          {"created", r.created},
-          {"updated", r.updated},
-          {"robot", r.robot},
-          {"gait", r.gait},
-          {"optimizer", r.optimizer},
-          {"fitness", r.fitness},
-          {"seed", r.seed},
-          {"generations", r.generations},
-          {"evaluations", r.evaluations},
-          {"episodes", r.episodes},
-          {"best_fitness", r.best_fitness},
-          {"best_speed_mps", r.best_speed_mps},
-          {"wall_s", r.wall_s},
-          {"status", r.status},
-          {"stop_reason", r.stop_reason},
-          {"sweep_id", r.sweep_id ? nlohmann::json(*r.sweep_id) : nlohmann::json()},
-          {"tags", r.tags},
-          {"version", r.version}};
-}
-
 CLI::Option* AddDbOption(CLI::App& cmd, std::string& db) {
   return cmd.add_option("--db", db, "The run database (SQLite)")
       ->capture_default_str()

@@ -20,8 +20,6 @@
 
 namespace evogait::cli {
 
-// A run's row as `runs --json`, `show --json` and `export` print it.
-nlohmann::json RunRowJson(const RunRecord& run);
 // "running or killed" for a run the database says is running: its process may have died.
 std::string StatusText(const RunRecord& run);
 

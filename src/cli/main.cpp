@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   evogait::cli::AddReplay(app, status);
   evogait::cli::AddEvaluate(app, status);
   evogait::cli::AddReport(app, status);
+  evogait::cli::AddDashboard(app, status);
   evogait::cli::AddVideo(app, status);
   evogait::cli::AddSweep(app, status);
   evogait::cli::AddTable(app, status);

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -433,11 +434,25 @@ std::vector<std::string> CmaEvolutionStrategy::DoStop() const {
 }
 
 Stats CmaEvolutionStrategy::DoStats() const {
-  return {{"sigma", impl_->sigma},
-          {"lambda", static_cast<double>(impl_->lambda)},
-          {"mu", static_cast<double>(impl_->mu)},
-          {"condition", impl_->cov->Condition()},
-          {"restarts", static_cast<double>(impl_->restarts)}};
+  const Impl& s = *impl_;
+  Stats out = {{"sigma", s.sigma},
+               {"lambda", static_cast<double>(s.lambda)},
+               {"mu", static_cast<double>(s.mu)},
+               {"condition", s.cov->Condition()},
+               {"axis_ratio", std::sqrt(s.cov->Condition())},
+               {"restarts", static_cast<double>(s.restarts)}};
+  // pycma's plot(): the principal axis lengths sqrt(eig(C)) largest first, and the standard
+  // deviation sigma * sqrt(C_jj) of every coordinate in the space's units.
+  const int n = static_cast<int>(space().dim());
+  std::vector<double> axes(n);
+  for (int i = 0; i < n; ++i) axes[i] = s.cov->AxisLength(i);
+  std::sort(axes.begin(), axes.end(), std::greater<>());
+  const int width = n >= 100 ? 3 : 2;
+  for (int i = 0; i < n; ++i) out[fmt::format("axis_length_{:0{}}", i + 1, width)] = axes[i];
+  for (int j = 0; j < n; ++j) {
+    out["sd_" + space()[j].name] = s.sigma * std::sqrt(s.cov->Variance(j));
+  }
+  return out;
 }
 
 nlohmann::json CmaEvolutionStrategy::DoSettings() const { return settings_.ToJson(); }

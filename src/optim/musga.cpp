@@ -192,7 +192,15 @@ void Musga::DoTell(const std::vector<Genome>&, const std::vector<double>& fitnes
   pop_.Converge(0, settings_.convergence);  // nominal convergence (Fig. 6)
 }
 
-Stats Musga::DoStats() const { return pop_.stats(); }
+Stats Musga::DoStats() const {
+  Stats out = pop_.stats();
+  // The archive's best score of each segment so far (section 4): which genes still hold the
+  // assembled best back.
+  for (size_t s = 0; s < archive_.size(); ++s) {
+    if (!archive_[s].empty()) out[fmt::format("segment_best_{:02}", s + 1)] = archive_scores_[s];
+  }
+  return out;
+}
 
 nlohmann::json Musga::DoState() const {
   nlohmann::json scores = nlohmann::json::array();

@@ -25,6 +25,14 @@ double Round(double x, double scale = 1e4) {
   return std::isfinite(x) ? std::round(x * scale) / scale : 0.0;
 }
 
+// Six significant digits: the optimizer's counters span many decades (a step size of 1e-9,
+// a condition number of 1e14), far more than a plot tells apart.
+double Significant(double x) {
+  if (x == 0 || !std::isfinite(x)) return x;
+  const double scale = std::pow(10.0, 5 - std::floor(std::log10(std::abs(x))));
+  return std::round(x * scale) / scale;
+}
+
 const char* GeomTypeName(int type) {
   switch (type) {
     case mjGEOM_PLANE:
@@ -184,6 +192,10 @@ nlohmann::json ReplaySeriesJson(const Robot& robot, const Trajectory& trajectory
     for (size_t f = 0; f < frames; ++f) v[f] = trajectory.qpos[f][j.qpos_adr];
     joints[j.name] = rounded(v);
   }
+  nlohmann::json fallen = nlohmann::json::array();
+  for (size_t f = 0; f < frames; ++f) {
+    fallen.push_back(f < trajectory.fallen.size() ? int{trajectory.fallen[f]} : 0);
+  }
   return {{"time", rounded(trajectory.time)},
           {"forward", rounded(forward)},
           {"speed", rounded(speed)},
@@ -191,29 +203,57 @@ nlohmann::json ReplaySeriesJson(const Robot& robot, const Trajectory& trajectory
           {"roll", rounded(roll)},
           {"pitch", rounded(pitch)},
           {"yaw", rounded(yaw)},
-          {"joints", joints}};
+          {"joints", joints},
+          {"fallen", fallen}};
+}
+
+nlohmann::json LogJson(const std::vector<GenerationStats>& generations) {
+  nlohmann::json out = {{"generation", nlohmann::json::array()},
+                        {"evaluations", nlohmann::json::array()},
+                        {"wall_s", nlohmann::json::array()},
+                        {"best", nlohmann::json::array()},
+                        {"generation_best", nlohmann::json::array()},
+                        {"mean", nlohmann::json::array()},
+                        {"sd", nlohmann::json::array()}};
+  // The optimizer's counters, one array per name over the generations (null where a
+  // generation lacks it: a restart may change what is counted).
+  nlohmann::json stats = nlohmann::json::object();
+  for (const GenerationStats& r : generations) {
+    for (const auto& [name, value] : r.stats) stats[name] = nlohmann::json::array();
+  }
+  for (const GenerationStats& r : generations) {
+    for (auto& [name, values] : stats.items()) {
+      const auto it = r.stats.find(name);
+      values.push_back(it != r.stats.end() && std::isfinite(it->second)
+                           ? nlohmann::json(Significant(it->second))
+                           : nlohmann::json());
+    }
+    out["generation"].push_back(r.generation);
+    out["evaluations"].push_back(r.evaluations);
+    out["wall_s"].push_back(Round(r.wall_s, 1e3));
+    out["best"].push_back(Round(r.best_fitness, 1e6));
+    out["generation_best"].push_back(Round(r.generation_best, 1e6));
+    out["mean"].push_back(Round(r.generation_mean, 1e6));
+    out["sd"].push_back(Round(r.generation_sd, 1e6));
+  }
+  out["stats"] = std::move(stats);
+  return out;
 }
 
 nlohmann::json ReportData(const std::vector<RecordedRun>& runs, const nlohmann::json& sweep) {
+  // Every run its own name in legends and selectors, even the same run given twice.
+  std::vector<std::string> names;
+  for (const RecordedRun& run : runs) {
+    std::string name = run.label;
+    for (int k = 2; std::find(names.begin(), names.end(), name) != names.end(); ++k) {
+      name = fmt::format("{} ({})", run.label, k);
+    }
+    names.push_back(name);
+  }
   nlohmann::json out_runs = nlohmann::json::array();
   for (const RecordedRun& run : runs) {
     const RunRecord& record = run.record;
-    nlohmann::json log = {{"generation", nlohmann::json::array()},
-                          {"evaluations", nlohmann::json::array()},
-                          {"wall_s", nlohmann::json::array()},
-                          {"best", nlohmann::json::array()},
-                          {"generation_best", nlohmann::json::array()},
-                          {"mean", nlohmann::json::array()},
-                          {"sd", nlohmann::json::array()}};
-    for (const GenerationStats& r : record.log) {
-      log["generation"].push_back(r.generation);
-      log["evaluations"].push_back(r.evaluations);
-      log["wall_s"].push_back(Round(r.wall_s, 1e3));
-      log["best"].push_back(Round(r.best_fitness, 1e6));
-      log["generation_best"].push_back(Round(r.generation_best, 1e6));
-      log["mean"].push_back(Round(r.generation_mean, 1e6));
-      log["sd"].push_back(Round(r.generation_sd, 1e6));
-    }
+    const nlohmann::json log = LogJson(record.log);
     nlohmann::json parameters = nlohmann::json::object();
     const std::vector<double>& genome = record.best ? record.best->genome : std::vector<double>{};
     for (size_t i = 0; i < genome.size() && i < record.parameter_names.size(); ++i) {
@@ -238,7 +278,7 @@ nlohmann::json ReportData(const std::vector<RecordedRun>& runs, const nlohmann::
               {"flags", record.best->flags},
               {"metrics", record.best->metrics}};
     }
-    out_runs.push_back({{"name", run.label},
+    out_runs.push_back({{"name", names[out_runs.size()]},
                         {"config", record.config},
                         {"summary", record.summary},
                         {"best", best},
@@ -249,22 +289,20 @@ nlohmann::json ReportData(const std::vector<RecordedRun>& runs, const nlohmann::
   return {{"generator", fmt::format("evogait {}", kVersion)}, {"runs", out_runs}, {"sweep", sweep}};
 }
 
-std::string ReportHtml(const std::vector<RecordedRun>& runs, const nlohmann::json& sweep) {
-  if (runs.empty()) throw std::invalid_argument("report: no run given");
-  std::string data = ReportData(runs, sweep).dump();
+std::string ViewerHtml(const std::string& title, const std::string& element_id,
+                       const nlohmann::json& data) {
+  const std::string text = data.dump();
   // Inside <script> only "</" could end the element early; "<\/" is the same JSON string.
   std::string safe;
-  safe.reserve(data.size());
-  for (size_t i = 0; i < data.size(); ++i) {
-    if (data[i] == '<' && i + 1 < data.size() && data[i + 1] == '/') {
+  safe.reserve(text.size());
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
       safe += "<\\/";
       ++i;
     } else {
-      safe += data[i];
+      safe += text[i];
     }
   }
-  std::string title = "evogait report: ";
-  for (size_t i = 0; i < runs.size(); ++i) title += (i ? ", " : "") + runs[i].label;
   std::string escaped_title;
   for (char ch : title) {
     if (ch == '<') {
@@ -282,12 +320,22 @@ std::string ReportHtml(const std::vector<RecordedRun>& runs, const nlohmann::jso
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   html += "<title>" + escaped_title + "</title>\n</head>\n<body>\n";
   html += "<div id=\"app\"></div>\n";
-  html += "<script type=\"application/json\" id=\"evogait-data\">";
+  html += "<script type=\"application/json\" id=\"" + element_id + "\">";
   html += safe;
   html += "</script>\n<script>\n";
   html += bundle;
   html += "\n</script>\n</body>\n</html>\n";
   return html;
+}
+
+std::string ReportHtml(const std::vector<RecordedRun>& runs, const nlohmann::json& sweep) {
+  if (runs.empty()) throw std::invalid_argument("report: no run given");
+  const nlohmann::json data = ReportData(runs, sweep);
+  std::string title = "evogait report: ";
+  for (size_t i = 0; i < data["runs"].size(); ++i) {
+    title += (i ? ", " : "") + data["runs"][i]["name"].get<std::string>();
+  }
+  return ViewerHtml(title, "evogait-data", data);
 }
 
 void WriteReport(const std::vector<RecordedRun>& runs, const std::string& path,

@@ -84,7 +84,8 @@ nlohmann::json RunJson(const RunRecord& record, const std::string& name) {
   }
   return {{"format", "evogait-run"},
           {"format_version", 1},
-          {"name", name},
+          {"name", record.name.empty() ? name : record.name},
+          {"run_id", record.id != 0 ? nlohmann::json(record.id) : nlohmann::json()},
           {"config", record.config},
           {"summary", record.summary},
           {"parameter_names", record.parameter_names},

@@ -20,8 +20,7 @@ RecordedRun LoadRecordedRun(const RunStore& store, int64_t run_id, int64_t rank)
   // A run stopped inside its first generation has no best yet: as far as it got is its record.
   if (r.generations > 0 || rank != 1) r.best = store.IndividualByRank(run_id, rank);
   r.log = store.Generations(run_id);
-  run.label =
-      r.name.empty() ? fmt::format("run {}", run_id) : fmt::format("run {} ({})", run_id, r.name);
+  run.label = fmt::format("{} #{}", r.name.empty() ? "run" : r.name, run_id);
   if (rank != 1) run.label += fmt::format(" rank {}", rank);
   if (!r.summary.is_object()) {
     // Killed or still running: what its counters say so far, RunSummary()'s keys.
@@ -72,9 +71,22 @@ RecordedRun LoadRecordedRun(const std::string& dir) {
   }
   RecordedRun run;
   run.record = RunFromJson(j, file.string());
-  // The folder names the run in a report of several (run.json keeps learn's own --out text).
-  run.label = fs::path(dir).lexically_normal().filename().string();
-  if (run.label.empty() || run.label == ".") run.label = fs::absolute(dir).filename().string();
+  // "name #id" as for a run of the database; a run learned with --no-db has no id: the folder
+  // as given tells two of the same name apart.
+  std::string folder = fs::path(dir).lexically_normal().string();
+  while (folder.size() > 1 && folder.back() == '/') folder.pop_back();
+  if (folder.empty() || folder == ".") folder = fs::absolute(dir).filename().string();
+  const std::string folder_name = fs::path(folder).filename().string();
+  const int64_t run_id =
+      j.value("run_id", nlohmann::json()).is_number_integer() ? j.at("run_id").get<int64_t>() : 0;
+  if (run_id > 0) {
+    run.record.id = run_id;
+    run.label = fmt::format("{} #{}", run.record.name.empty() ? "run" : run.record.name, run_id);
+  } else if (run.record.name.empty() || run.record.name == folder_name) {
+    run.label = folder;  // run.json of earlier versions: "name" held the folder's name
+  } else {
+    run.label = fmt::format("{} ({})", run.record.name, folder);
+  }
   run.resolved = ResolveRecord(run.record);
   return run;
 }

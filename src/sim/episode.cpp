@@ -378,6 +378,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     const size_t max_frames =
         static_cast<size_t>(std::ceil(settings.duration / settings.record_dt)) + 2;
     trajectory->time.assign(max_frames, 0.0);
+    trajectory->fallen.assign(max_frames, 0);
     trajectory->qpos.resize(max_frames);
     for (auto& row : trajectory->qpos) row.assign(m->nq, 0.0);
   }
@@ -431,6 +432,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
     if (trajectory && t + 1e-12 >= next_frame &&
         frames < static_cast<int>(trajectory->time.size())) {
       trajectory->time[frames] = t;
+      trajectory->fallen[frames] = s.metrics.down() ? 1 : 0;
       std::copy(d->qpos, d->qpos + m->nq, trajectory->qpos[frames].begin());
       ++frames;
       next_frame += settings.record_dt;
@@ -472,6 +474,7 @@ Metrics Episode::Run(GaitController& controller, const EpisodeSettings& settings
   s.metrics.Finish(settings.duration, reached, &out);
   if (trajectory) {
     trajectory->time.resize(frames);
+    trajectory->fallen.resize(frames);
     trajectory->qpos.resize(frames);
   }
   return out;

@@ -113,7 +113,7 @@ void MetricsAccumulator::Start(const mjData* d, bool turned, double control_dt, 
   roll_prev_ = yaw_prev_ = roll_unwrapped_ = yaw_unwrapped_ = yaw_start_ = 0;
   max_tilt_ = 0;
   classifier_ = FallClassifier(robot_);
-  fell_ = false;
+  fell_ = down_ = false;
   fall_onset_ = -1;
   time_to_fall_ = 0;
   fall_direction_ = FallDirection::kNone;
@@ -198,6 +198,7 @@ void MetricsAccumulator::AddSample(const mjModel* m, const mjData* d, const Sens
   const bool down = z < fall.min_torso_height || tilt > fall.max_tilt;
   if (down) {
     if (fall_onset_ < 0) fall_onset_ = t;
+    down_ = t - fall_onset_ >= fall.min_duration - 1e-9;
     if (!fell_ && t - fall_onset_ >= fall.min_duration - 1e-9) {
       fell_ = true;
       time_to_fall_ = fall_onset_;
@@ -207,6 +208,7 @@ void MetricsAccumulator::AddSample(const mjModel* m, const mjData* d, const Sens
     }
   } else {
     fall_onset_ = -1;
+    down_ = false;
   }
   const GetupSettings& getup = robot_.getup();
   const bool upright =

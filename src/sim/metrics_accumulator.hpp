@@ -47,6 +47,9 @@ class MetricsAccumulator {
   void AddPhysicsStep(const mjModel* m, const mjData* d);
 
   bool fell() const { return fell_; }
+  // Whether the robot lies fallen at the last sample: down (FallLimits) for at least
+  // min_duration, as fell() counts it, but clearing again once it is back up.
+  bool down() const { return down_; }
   // The torso's displacement along forward at the last sample, m.
   double Forward() const;
   // Whether the robot has stood (Robot::getup(): height and tilt) for getup().hold s at time t.
@@ -75,7 +78,7 @@ class MetricsAccumulator {
   double max_tilt_ = 0;
   // Falls, standing and posture.
   FallClassifier classifier_;
-  bool fell_ = false;
+  bool fell_ = false, down_ = false;
   double fall_onset_ = -1, time_to_fall_ = 0;
   FallDirection fall_direction_ = FallDirection::kNone;
   double upright_since_ = -1;

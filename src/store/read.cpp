@@ -107,14 +107,14 @@ std::vector<RunRecord> RunStore::Runs() const {
   return runs;
 }
 
-std::vector<GenerationStats> RunStore::Generations(int64_t run_id) const {
+std::vector<GenerationStats> RunStore::Generations(int64_t run_id, int64_t after) const {
   CheckRun(run_id);
   std::vector<GenerationStats> out;
   Statement q(db_, path_,
               "SELECT generation, evaluations, best_fitness, best_speed, generation_best, "
               "generation_mean, generation_sd, wall_s, evaluations_per_s FROM generations WHERE "
-              "run_id = ? ORDER BY generation");
-  q.Bind(1, run_id);
+              "run_id = ? AND generation > ? ORDER BY generation");
+  q.Bind(1, run_id).Bind(2, after);
   while (q.Step()) {
     GenerationStats g;
     g.generation = q.Int(0);
@@ -129,9 +129,9 @@ std::vector<GenerationStats> RunStore::Generations(int64_t run_id) const {
     out.push_back(g);
   }
   Statement s(db_, path_,
-              "SELECT generation, name, value FROM optimizer_stats WHERE run_id = ? ORDER BY "
-              "generation");
-  s.Bind(1, run_id);
+              "SELECT generation, name, value FROM optimizer_stats WHERE run_id = ? AND "
+              "generation > ? ORDER BY generation");
+  s.Bind(1, run_id).Bind(2, after);
   size_t i = 0;
   while (s.Step()) {
     while (i < out.size() && out[i].generation < s.Int(0)) ++i;
@@ -224,6 +224,29 @@ CheckpointRecord RunStore::Checkpoint(int64_t run_id, int64_t generation) const 
         fmt::format("run {} has no checkpoint of generation {}", run_id, generation));
   }
   return cp;
+}
+
+nlohmann::json RunRowJson(const RunRecord& r) {
+  return {{"id", r.id},
+          {"name", r.name},
+          {"created", r.created},
+          {"updated", r.updated},
+          {"robot", r.robot},
+          {"gait", r.gait},
+          {"optimizer", r.optimizer},
+          {"fitness", r.fitness},
+          {"seed", r.seed},
+          {"generations", r.generations},
+          {"evaluations", r.evaluations},
+          {"episodes", r.episodes},
+          {"best_fitness", r.best_fitness},
+          {"best_speed_mps", r.best_speed_mps},
+          {"wall_s", r.wall_s},
+          {"status", r.status},
+          {"stop_reason", r.stop_reason},
+          {"sweep_id", r.sweep_id ? nlohmann::json(*r.sweep_id) : nlohmann::json()},
+          {"tags", r.tags},
+          {"version", r.version}};
 }
 
 }  // namespace evogait

@@ -39,7 +39,7 @@ RunStore::RunStore(const std::string& path, Mode mode) : path_(path) {
   if (exists && !fs::is_regular_file(path, ec)) {
     throw std::invalid_argument(fmt::format("{}: not an evogait database (not a file)", path));
   }
-  if (!exists && mode == Mode::kExisting) {
+  if (!exists && mode != Mode::kCreate) {
     throw std::invalid_argument(
         fmt::format("{}: no such run database (evogait learn records runs into it)", path));
   }
@@ -48,8 +48,8 @@ RunStore::RunStore(const std::string& path, Mode mode) : path_(path) {
     throw std::invalid_argument(
         fmt::format("{}: cannot create the run database: no folder '{}'", path, parent.string()));
   }
-  const bool writable =
-      exists ? access(path.c_str(), W_OK) == 0 : access(parent.c_str(), W_OK) == 0;
+  const bool writable = mode != Mode::kReadOnly && (exists ? access(path.c_str(), W_OK) == 0
+                                                           : access(parent.c_str(), W_OK) == 0);
   if (!writable && mode == Mode::kCreate) {
     throw std::invalid_argument(fmt::format("{}: cannot write the run database (read-only)", path));
   }
@@ -129,6 +129,8 @@ RunStore::RunStore(const std::string& path, Mode mode) : path_(path) {
       Exec(db_, path_, "PRAGMA synchronous = NORMAL");
     }
     Exec(db_, path_, "PRAGMA foreign_keys = ON");
+    // Refuses every write, even of a file this process could write.
+    if (!writable) Exec(db_, path_, "PRAGMA query_only = ON");
   } catch (...) {
     sqlite3_close(db_);
     db_ = nullptr;

@@ -92,8 +92,8 @@ assert len(s["rows"]) == len(table) == 2, s["rows"]
 for row, t in zip(s["rows"], table):
     assert row[0] == int(t["run_id"]) and row[2] == ("%.2f" % float(t["sigma0"])), (row, t)
     assert row[5].lstrip("*") == "%.3f" % float(t["best_f"]) and row[6] == int(t["individuals"])
-assert [r["name"] for r in d["runs"]] == ["run 1 (tiny sigma0=0.05 seed=1)",
-                                     "run 2 (tiny sigma0=0.3 seed=1)"], \
+assert [r["name"] for r in d["runs"]] == ["tiny sigma0=0.05 seed=1 #1",
+                                     "tiny sigma0=0.3 seed=1 #2"], \
     [r["name"] for r in d["runs"]]
 PY
 check report-bad-sweep 2 "$bin" report --sweep 5 --db "$sdb" -o "$dir/x.html"

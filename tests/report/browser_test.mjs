@@ -95,6 +95,7 @@ try {
       const out = [];
       for (const p of document.querySelectorAll('path.curve')) {
         const src = p.getAttribute('data-source');
+        if (src.startsWith('compare/')) continue;  // computed from several runs: checked below
         const want = resolvePath(src);
         const vertices = (p.getAttribute('d').match(/[ML]/g) || []).length;
         const finite = (p.getAttribute('d').match(/-?\d+(\.\d+)?/g) || []).every((v) => Number.isFinite(Number(v)));
@@ -127,6 +128,56 @@ try {
       await page.selectOption('#run-select', '0');
       await page.waitForFunction(() => window.evogaitReady === true, null, { timeout: 30000 });
     }
+
+    // What the issue's checks name: two runs have two names, the sigma panel of CMA-ES, a hover
+    // shows the value, a zoom changes the axis, repeats of one setting drawn as quartiles.
+    const names = await page.evaluate(() =>
+      JSON.parse(document.getElementById('evogait-data').textContent).runs.map((r) => r.name));
+    check(new Set(names).size === names.length, `every run has its own name: ${names.join(' | ')}`);
+    if (names.length > 1) {
+      const options = await page.$$eval('#run-select option', (os) => os.map((o) => o.textContent));
+      check(options.join('|') === names.join('|'), `the run selector names them so: ${options.join(' | ')}`);
+      const legend = await page.$$eval('.chart-box[data-chart="all-best"] .legend-item text',
+        (ts) => ts.map((t) => t.textContent));
+      check(legend.join('|') === names.join('|'), `the overlaid curves' legend too: ${legend.join(' | ')}`);
+      const cmp = await page.evaluate(() => {
+        const data = JSON.parse(document.getElementById('evogait-data').textContent);
+        const xs = new Set(data.runs.flatMap((r) => r.log.evaluations));
+        const p = document.querySelector('.chart-box[data-chart="compare"] path.curve');
+        return { want: xs.size, got: p ? (p.getAttribute('d').match(/[ML]/g) || []).length : -1,
+          bands: document.querySelectorAll('.chart-box[data-chart="compare"] path.band').length,
+          rows: document.querySelectorAll('table.compare-table tr').length };
+      });
+      check(cmp.got === cmp.want && cmp.bands === 1,
+        `repeats of one setting: median over ${cmp.got} of ${cmp.want} evaluation counts, a quartile band`);
+      check(cmp.rows === 2, `the settings table has one setting (${cmp.rows - 1} rows)`);
+    }
+    for (let i = 0; i < names.length; i++) {
+      const sigma = await page.$eval(`.chart-box[data-chart="sigma-${i}"] path.curve`,
+        (p) => p.getAttribute('data-source')).catch(() => null);
+      check(sigma === `runs/${i}/log/stats/sigma`, `run ${i}: the CMA-ES sigma panel is drawn (${sigma})`);
+    }
+    const chart = '.chart-box[data-chart="learning-0"]';
+    const hit = await page.$(`${chart} rect.chart-hit`);
+    await hit.scrollIntoViewIfNeeded();
+    const r = await hit.boundingBox();
+    await page.mouse.move(r.x + r.width * 0.99, r.y + r.height / 2);
+    const want = await page.evaluate(() => {
+      const b = JSON.parse(document.getElementById('evogait-data').textContent).runs[0].log.best;
+      return String(Number(b[b.length - 1].toPrecision(6)));
+    });
+    const tip = await page.$eval(`${chart} .chart-tip`, (e) => (e.style.display === 'none' ? '' : e.textContent));
+    check(tip.includes(`best so far: ${want}`), `a hover at the end shows the last best (${want}): ${tip}`);
+    const ticks = () => page.$$eval(`${chart} text.tick-x`, (ts) => ts.map((t) => t.textContent).join(' '));
+    const full = await ticks();
+    await page.mouse.move(r.x + r.width * 0.1, r.y + r.height * 0.2);
+    await page.mouse.down();
+    await page.mouse.move(r.x + r.width * 0.45, r.y + r.height * 0.8, { steps: 4 });
+    await page.mouse.up();
+    const zoomed = await ticks();
+    check(zoomed !== full, `a drag zooms: x ticks ${full} -> ${zoomed}`);
+    await page.click(`${chart} button.chart-reset`);
+    check((await ticks()) === full, 'reset restores the axis');
 
     // The other x axis: wall time.
     await page.click('#axis-wall');

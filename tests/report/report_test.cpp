@@ -150,7 +150,10 @@ TEST(ReportTest, RunJsonRoundTripsAndTheReplayIsTheScoredEpisode) {
   std::filesystem::remove_all(dir);
   WriteOutputs(result, resolved, dir);
   const RecordedRun run = LoadRecordedRun(dir);
-  EXPECT_EQ(run.label, "report_test_run");
+  // A --no-db run: its name and its folder, as given.
+  ASSERT_FALSE(result.name.empty());
+  EXPECT_EQ(run.label,
+            result.name + " (" + std::filesystem::path(dir).lexically_normal().string() + ")");
   EXPECT_EQ(run.record.best->genome, result.best->genome);
   EXPECT_EQ(run.record.parameter_names, result.parameter_names);
   ASSERT_EQ(run.record.log.size(), result.log.size());
@@ -166,9 +169,11 @@ TEST(ReportTest, RunJsonRoundTripsAndTheReplayIsTheScoredEpisode) {
   ASSERT_GE(replay.trajectory.qpos.size(), 15u);  // 0.6 s at 0.04 s a frame
   const nlohmann::json series = ReplaySeriesJson(*replay.robot, replay.trajectory);
   const size_t frames = replay.trajectory.qpos.size();
-  for (const char* k : {"time", "forward", "speed", "height", "roll", "pitch", "yaw"}) {
+  for (const char* k : {"time", "forward", "speed", "height", "roll", "pitch", "yaw", "fallen"}) {
     EXPECT_EQ(series[k].size(), frames) << k;
   }
+  // Fell or not, the per-frame state says the same by the episode's end.
+  EXPECT_EQ(series["fallen"].back().get<int>() == 1, replay.metrics.fell);
   EXPECT_EQ(series["forward"][0], 0);
   EXPECT_EQ(series["joints"].size(), replay.robot->joints().size());
   EXPECT_NEAR(series["forward"].back().get<double>(),
@@ -179,6 +184,53 @@ TEST(ReportTest, RunJsonRoundTripsAndTheReplayIsTheScoredEpisode) {
             "'" + dir + "' has no run.json: not an output folder of evogait learn");
   EXPECT_EQ(ErrorOf([&] { LoadRecordedRun(dir + "/nope"); }),
             "'" + dir + "/nope' is not a folder (give learn's --out folder)");
+  std::filesystem::remove_all(dir);
+}
+
+// Two runs of one name (the same folder name, or the same run twice) get two names; the
+// optimizer's counters travel with the log, one array each.
+TEST(ReportTest, RunsHaveDistinctNamesAndTheOptimizersCounters) {
+  LearnConfig config = Tiny();
+  config.budget = 24;
+  const ResolvedRun resolved = Resolve(config);
+  const RunRecord result = Learned(resolved);
+  const std::string root =
+      (std::filesystem::path(::testing::TempDir()) / "report_names").lexically_normal();
+  const std::string a = root + "/a/evogait-out";
+  const std::string b = root + "/b/evogait-out";
+  WriteOutputs(result, resolved, a);
+  WriteOutputs(result, resolved, b);
+  const RecordedRun run_a = LoadRecordedRun(a);
+  const nlohmann::json data = ReportData({run_a, LoadRecordedRun(b), run_a});
+  const std::string name = result.name;
+  EXPECT_EQ(data["runs"][0]["name"], name + " (" + a + ")");
+  EXPECT_EQ(data["runs"][1]["name"], name + " (" + b + ")");
+  EXPECT_EQ(data["runs"][2]["name"], name + " (" + a + ") (2)");
+
+  const nlohmann::json& log = data["runs"][0]["log"];
+  const size_t generations = result.log.size();
+  ASSERT_GT(generations, 1u);
+  EXPECT_EQ(log["best"].size(), generations);
+  for (const char* k : {"sigma", "axis_ratio", "condition", "axis_length_01"}) {
+    ASSERT_TRUE(log["stats"].contains(k)) << k;
+    EXPECT_EQ(log["stats"][k].size(), generations) << k;
+  }
+  // Six significant digits, whatever the scale.
+  const double sigma = result.log.back().stats.at("sigma");
+  EXPECT_NEAR(log["stats"]["sigma"].back().get<double>(), sigma, 1e-5 * sigma);
+  std::filesystem::remove_all(root);
+}
+
+// A run recorded in a database is "name #id", from the database or from its output folder.
+TEST(ReportTest, RecordedRunIsNamedWithItsId) {
+  const ResolvedRun resolved = Resolve(Tiny());
+  RunRecord result = Learned(resolved);
+  result.id = 42;
+  const std::string dir = ::testing::TempDir() + "/report_id";
+  WriteOutputs(result, resolved, dir);
+  const RecordedRun run = LoadRecordedRun(dir);
+  EXPECT_EQ(run.label, result.name + " #42");
+  EXPECT_EQ(run.record.id, 42);
   std::filesystem::remove_all(dir);
 }
 
@@ -211,9 +263,10 @@ TEST(ReportTest, HtmlIsSelfContained) {
   const RunRecord result = Learned(resolved);
   const RecordedRun run{"run </script> <b>", result, resolved};
   const std::string html = ReportHtml({run, run});
-  // Nothing to fetch: no src= or href= attribute, no <link>, no module imports.
+  // Nothing to fetch: no src= or href= attribute naming a scheme other than data: and blob:
+  // (made in the page: the charts' PNG export), no <link>, no module imports.
   EXPECT_FALSE(std::regex_search(
-      html, std::regex(R"((src|href)\s*=\s*["']?\s*[a-z]+:)", std::regex::icase)));
+      html, std::regex(R"((src|href)\s*=\s*["']?\s*(?!data:|blob:)[a-z]+:)", std::regex::icase)));
   EXPECT_FALSE(std::regex_search(html, std::regex(R"(<script[^>]*\ssrc\s*=)")));
   EXPECT_EQ(html.find("<link"), std::string::npos);
   // The viewer is inlined whole, and the data ends only where it should ("</" escaped).

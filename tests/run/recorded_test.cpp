@@ -79,12 +79,12 @@ TEST(RecordedTest, ARunOfTheStoreIsLabelledAndCarriesItsRankedIndividual) {
   c.Set("episode.settle=0.2");
   const int64_t id = Recorded(store, c);
   const RecordedRun best = LoadRecordedRun(store, id);
-  EXPECT_EQ(best.label, "run 1 (tiny)");
+  EXPECT_EQ(best.label, "tiny #1");
   EXPECT_EQ(best.record.best->fitness, store.IndividualByRank(id, 1).fitness);
   EXPECT_EQ(best.record.summary["run_id"], id);
   EXPECT_EQ(best.record.log.size(), static_cast<size_t>(store.Load(id).generations));
   const RecordedRun second = LoadRecordedRun(store, id, 2);
-  EXPECT_EQ(second.label, "run 1 (tiny) rank 2");
+  EXPECT_EQ(second.label, "tiny #1 rank 2");
   EXPECT_EQ(second.record.best->id, store.IndividualByRank(id, 2).id);
   EXPECT_EQ(second.record.summary["rank"], 2);
   // Resolved from the record alone: the robot it recorded, the episode it was learned with.

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "../test_util.hpp"
@@ -229,6 +230,36 @@ TEST(StoreTest, RemovingARunTakesEverythingOfItAndNothingElse) {
   EXPECT_EQ(store.Individuals(b).size(), 2u);
   EXPECT_EQ(store.Checkpoint(b).generation, 1);
   EXPECT_EQ(ErrorOf([&] { store.RemoveRun(a); }), fmt::format("run 1 is not in {}", path));
+}
+
+// The dashboard's connection: it reads everything, the generations after one it has, and
+// cannot write even a file it could.
+TEST(StoreTest, AReadOnlyConnectionReadsAndNeverWrites) {
+  const std::string path = FreshPath("read_only");
+  int64_t a = 0;
+  {
+    RunStore store(path);
+    a = store.BeginRun(Start());
+    for (int g = 1; g <= 3; ++g) FakeGeneration(g).Record(store, a);
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  RunStore reader(path, RunStore::Mode::kReadOnly);
+  EXPECT_EQ(reader.Runs().size(), 1u);
+  const std::vector<GenerationStats> later = reader.Generations(a, 1);
+  ASSERT_EQ(later.size(), 2u);
+  EXPECT_EQ(later[0].generation, 2);
+  EXPECT_EQ(later[1].stats, reader.Generations(a).back().stats);
+  EXPECT_THROW(reader.TagRun(a, "x"), std::exception);
+  EXPECT_THROW(reader.BeginRun(Start()), std::exception);
+  EXPECT_THROW(reader.RemoveRun(a), std::exception);
+  EXPECT_EQ(reader.Individuals(a).size(), 6u);
+  std::ifstream again(path, std::ios::binary);
+  const std::string after((std::istreambuf_iterator<char>(again)),
+                          std::istreambuf_iterator<char>());
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(ErrorOf([&] { RunStore(path + ".none", RunStore::Mode::kReadOnly); }),
+            path + ".none: no such run database (evogait learn records runs into it)");
 }
 
 TEST(StoreTest, TagsAreKeptInTheOrderGivenAndGoWithTheirRun) {

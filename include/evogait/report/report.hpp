@@ -50,11 +50,21 @@ nlohmann::json BodyPosesJson(const mjModel* model, const Trajectory& trajectory)
 // "joints" {name: [rad]}.
 nlohmann::json ReplaySeriesJson(const Robot& robot, const Trajectory& trajectory);
 
+// A run's generations as the viewer draws them, one array per column: "generation",
+// "evaluations", "wall_s", "best" (so far), "generation_best", "mean", "sd", and "stats"
+// {name: [value or null]} for the optimizer's counters (CMA-ES's sigma, axis_ratio,
+// axis_length_NN, sd_PARAMETER; the GA family's diversity, restarts; ...).
+nlohmann::json LogJson(const std::vector<GenerationStats>& generations);
+
 // The data the viewer reads: {"generator", "runs": [{"name", "config", "summary", "best",
 // "parameters", "log", "replay"}], "sweep"}; "sweep" is the sweep's table as given
 // ({"title", "caption", "columns": [...], "rows": [[...], ...]}, see Seed002TableJson) or null.
 nlohmann::json ReportData(const std::vector<RecordedRun>& runs,
                           const nlohmann::json& sweep = nullptr);
+// A page of the viewer: `data` inlined as JSON in <script id="ELEMENT_ID"> ("evogait-data": a
+// report; "evogait-dashboard": a dashboard page that fetches its data), then the bundle.
+std::string ViewerHtml(const std::string& title, const std::string& element_id,
+                       const nlohmann::json& data);
 // One self-contained HTML page (the viewer bundle and the data inlined; nothing fetched).
 std::string ReportHtml(const std::vector<RecordedRun>& runs, const nlohmann::json& sweep = nullptr);
 // Writes ReportHtml(runs, sweep) to `path` through a temporary file renamed into place.

@@ -27,8 +27,8 @@ std::string GaitCycleCsv(const ResolvedRun& run, const Genome& genome);
 
 // run.json: {"format": "evogait-run", "format_version": 1, "name", "config", "summary",
 // "parameter_names", "best_genome", "best" {"fitness", "flags", "metrics"}, "generations",
-// "robot" {"model_text", "toml_text"}}: everything the report and the video need. `name` is
-// the label a report gives the run.
+// "robot" {"model_text", "toml_text"}, "run_id" (null for a --no-db run)}: everything the
+// report and the video need. "name" is the run's name, `name` when the record has none.
 nlohmann::json RunJson(const RunRecord& record, const std::string& name);
 // The inverse; throws std::invalid_argument naming `where` and the missing or bad key.
 RunRecord RunFromJson(const nlohmann::json& j, const std::string& where);

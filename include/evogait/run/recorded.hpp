@@ -14,7 +14,7 @@ namespace evogait {
 // A recorded run with one of its individuals (record.best: the best unless asked otherwise),
 // resolved again from what it recorded.
 struct RecordedRun {
-  std::string label;  // how a report names it: "run 7 (name)", or the output folder's name
+  std::string label;  // how a report names it: "name #7", or "name (folder)" without an id
   RunRecord record;   // with its generation log
   ResolvedRun resolved;
 };

@@ -82,6 +82,7 @@ struct Trajectory {
   double dt = 0;
   std::vector<std::vector<double>> qpos;  // one row per frame
   std::vector<double> time;
+  std::vector<uint8_t> fallen;  // 1 where the robot lies fallen (FallLimits, for min_duration)
 };
 
 // Thrown by Episode::Run when its interrupt check answers true: the episode is abandoned

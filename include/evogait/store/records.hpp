@@ -49,6 +49,12 @@ struct RunRecord {
   std::optional<IndividualRecord> best;
 };
 
+// The header of a run as `evogait runs --json` and the dashboard list it: "id", "name",
+// "created", "updated", "robot", "gait", "optimizer", "fitness", "seed", "generations",
+// "evaluations", "episodes", "best_fitness", "best_speed_mps", "wall_s", "status",
+// "stop_reason", "sweep_id" (null outside a sweep), "tags", "version".
+nlohmann::json RunRowJson(const RunRecord& run);
+
 // What a run resumes from: the optimizer's State() (RNG included) and the loop's own state
 // after a generation.
 struct CheckpointRecord {

@@ -26,6 +26,7 @@ class RunStore {
   enum class Mode {
     kCreate,    // create the file (and the schema) when missing: `evogait learn`
     kExisting,  // the file must exist: `runs`, `show`, `resume`, ...
+    kReadOnly,  // the file must exist and is never written, whatever its permissions: `dashboard`
   };
   // Opens (or creates) the database. Throws std::invalid_argument, leaving the file as it was,
   // for a file that is not an evogait database, one of a newer schema, one missing in
@@ -72,7 +73,8 @@ class RunStore {
   // Throws std::invalid_argument "run 7 is not in evogait.db" for an unknown id.
   RunRecord Load(int64_t run_id) const;
   std::vector<RunRecord> Runs() const;  // by id; without the robot texts and configuration
-  std::vector<GenerationStats> Generations(int64_t run_id) const;
+  // The generations after `after` (0: all), in order, with the optimizer's stats.
+  std::vector<GenerationStats> Generations(int64_t run_id, int64_t after = 0) const;
   std::vector<IndividualRecord> Individuals(int64_t run_id) const;  // by generation, index
   // The K-th best individual (1: the best; ties by id); throws naming the rank and the count.
   IndividualRecord IndividualByRank(int64_t run_id, int64_t rank) const;
