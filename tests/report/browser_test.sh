@@ -11,6 +11,8 @@ rm -rf "$art" && mkdir -p "$art"
 "$bin" report "$art/seed1" "$art/seed2" -o "$art/report.html"
 "$node" "$here/browser_test.mjs" "$art/seed1/report.html" "$art/one-run.png"
 "$node" "$here/browser_test.mjs" "$art/report.html" "$art/two-runs.png"
+# The 3-D replay's sky, floor, shadow, overlay and camera.
+"$node" "$here/replay_test.mjs" "$art/seed1/report.html" "$art/replay.png"
 # A run stopped before its first generation was complete: its report shows it as far as it got.
 "$bin" learn --set episode.duration=3000 --workers 1 --db "$art/early.db" --out "$art/early" \
   >/dev/null 2>&1 &
