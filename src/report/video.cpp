@@ -271,6 +271,143 @@ double RobotSpan(const mjModel* m, mjData* d, const std::vector<double>& qpos) {
   return span > 0 && span < 1e8 ? std::max(span, 0.1) : 1.0;
 }
 
+// What a video shows around the robot, where the model leaves it bare: a checker floor in
+// place of a plane without a texture, a sky where nothing is drawn, a sun that casts the
+// robot's shadow when no light of the model does, and fog that fades the floor into the
+// horizon. A model's own textured floor and lights are kept.
+class Stage {
+ public:
+  static constexpr float kHorizon[3] = {0.86f, 0.90f, 0.95f};
+  static constexpr float kZenith[3] = {0.42f, 0.62f, 0.88f};
+
+  Stage(mjModel* m, double span) {
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_type[g] != mjGEOM_PLANE || m->geom_bodyid[g] != 0) continue;
+      const int mat = m->geom_matid[g];
+      if (mat >= 0 && m->mat_texid[mat] >= 0) continue;  // the model's own floor
+      if (planes_.empty()) {
+        floor_z_ = m->geom_pos[3 * g + 2];
+        half_[0] = m->geom_size[3 * g] > 0 ? m->geom_size[3 * g] : 1e9;
+        half_[1] = m->geom_size[3 * g + 1] > 0 ? m->geom_size[3 * g + 1] : 1e9;
+        center_[0] = m->geom_pos[3 * g];
+        center_[1] = m->geom_pos[3 * g + 1];
+      }
+      planes_.push_back(g);
+    }
+    // Squares a robot's stride or so, out to where the fog has hidden them: one light square
+    // under it all, the dark ones on it (each a geom to draw, twice with shadows: as few as
+    // a floor that reads as one can have).
+    tile_ = span > 0.6 ? 0.5 : 0.25;
+    radius_ = std::max(3.0, 8.0 * span);
+    const int across = static_cast<int>(std::ceil(2 * radius_ / tile_)) + 1;
+    max_tiles_ = planes_.empty() ? 0 : across * across / 2 + 2;
+    for (int l = 0; l < m->nlight; ++l) own_shadow_ = own_shadow_ || m->light_castshadow[l];
+    // Fog in units of the model's extent, the sky's horizon colour, so the floor's edge melts
+    // into the sky.
+    const double extent = m->stat.extent > 0 ? m->stat.extent : 1.0;
+    m->vis.map.fogstart = static_cast<float>(0.35 * radius_ / extent);
+    m->vis.map.fogend = static_cast<float>(0.95 * radius_ / extent);
+    std::copy(kHorizon, kHorizon + 3, m->vis.rgba.fog);
+    m->vis.rgba.fog[3] = 1;
+  }
+
+  int extra_geoms() const { return max_tiles_; }
+
+  // Into a scene just updated: the bare planes out, the squares around `look` in, the sun.
+  void Dress(mjvScene& scene, const double look[3]) const {
+    scene.flags[mjRND_FOG] = 1;
+    if (!planes_.empty()) {
+      int kept = 0;
+      for (int i = 0; i < scene.ngeom; ++i) {
+        const mjvGeom& g = scene.geoms[i];
+        const bool bare = g.objtype == mjOBJ_GEOM &&
+                          std::find(planes_.begin(), planes_.end(), g.objid) != planes_.end();
+        if (!bare) scene.geoms[kept++] = g;
+      }
+      scene.ngeom = kept;
+      // Squares fixed to the floor (not to the camera), so the floor is seen to pass by.
+      const int i0 = static_cast<int>(std::floor((look[0] - radius_) / tile_));
+      const int j0 = static_cast<int>(std::floor((look[1] - radius_) / tile_));
+      const int n = static_cast<int>(std::ceil(2 * radius_ / tile_)) + 1;
+      const float light[4] = {0.80f, 0.83f, 0.86f, 1}, dark[4] = {0.58f, 0.63f, 0.69f, 1};
+      auto add = [&](const mjtNum size[3], const mjtNum pos[3], const float rgba[4]) {
+        if (scene.ngeom >= scene.maxgeom) return;
+        mjvGeom* g = scene.geoms + scene.ngeom++;
+        mjv_initGeom(g, mjGEOM_BOX, size, pos, nullptr, rgba);
+        g->category = mjCAT_DECOR;
+        g->shininess = 0.1f;
+        g->specular = 0.1f;
+      };
+      // The light square: the plane's extent within the radius (its top at the floor).
+      const double start[2] = {i0 * tile_, j0 * tile_};
+      double lo[2], hi[2];
+      for (int k = 0; k < 2; ++k) {
+        lo[k] = std::max(start[k], center_[k] - half_[k]);
+        hi[k] = std::min(start[k] + n * tile_, center_[k] + half_[k]);
+      }
+      if (hi[0] <= lo[0] || hi[1] <= lo[1]) return;
+      const mjtNum base_size[3] = {(hi[0] - lo[0]) / 2, (hi[1] - lo[1]) / 2, 0.001};
+      const mjtNum base_pos[3] = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, floor_z_ - 0.001};
+      add(base_size, base_pos, light);
+      // The dark squares just above it.
+      const mjtNum size[3] = {tile_ / 2, tile_ / 2, 0.0005};
+      for (int i = i0; i < i0 + n; ++i) {
+        for (int j = j0 + ((i + j0) & 1 ? 0 : 1); j < j0 + n; j += 2) {  // (i + j) odd
+          const mjtNum pos[3] = {(i + 0.5) * tile_, (j + 0.5) * tile_, floor_z_ - 0.0004};
+          if (pos[0] - tile_ / 2 < lo[0] - 1e-9 || pos[0] + tile_ / 2 > hi[0] + 1e-9 ||
+              pos[1] - tile_ / 2 < lo[1] - 1e-9 || pos[1] + tile_ / 2 > hi[1] + 1e-9) {
+            continue;
+          }
+          add(size, pos, dark);
+        }
+      }
+    }
+    if (!own_shadow_ && scene.nlight < mjMAXLIGHT) {
+      mjvLight& sun = scene.lights[scene.nlight++];
+      sun = mjvLight{};
+      const float offset[3] = {0.6f, -0.5f, 2.0f};
+      const float norm =
+          std::sqrt(offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]);
+      for (int k = 0; k < 3; ++k) {
+        sun.pos[k] = static_cast<float>(look[k]) + offset[k];
+        sun.dir[k] = -offset[k] / norm;
+        sun.ambient[k] = 0.1f;
+        sun.diffuse[k] = 0.55f;
+        sun.specular[k] = 0.2f;
+      }
+      sun.attenuation[0] = 1;
+      sun.cutoff = 180;
+      sun.directional = 1;
+      sun.castshadow = 1;
+    }
+  }
+
+  // Pixels nothing was drawn on (depth 1, rows bottom-up) get the sky, from the horizon colour
+  // at the bottom of the picture to the zenith's at its top.
+  static void Sky(std::vector<unsigned char>& rgb, const std::vector<float>& depth, int width,
+                  int height) {
+    for (int y = 0; y < height; ++y) {
+      const float t = height > 1 ? static_cast<float>(y) / static_cast<float>(height - 1) : 0;
+      unsigned char c[3];
+      for (int k = 0; k < 3; ++k) {
+        c[k] = static_cast<unsigned char>(255 * (kHorizon[k] + t * t * (kZenith[k] - kHorizon[k])));
+      }
+      for (int x = 0; x < width; ++x) {
+        const size_t i = static_cast<size_t>(y) * width + x;
+        if (depth[i] < 1.0f) continue;
+        std::copy(c, c + 3, rgb.begin() + 3 * i);
+      }
+    }
+  }
+
+ private:
+  std::vector<int> planes_;  // the floor planes drawn as squares instead
+  double floor_z_ = 0, tile_ = 0.25, radius_ = 4;
+  double half_[2] = {1e9, 1e9}, center_[2] = {0, 0};
+  int max_tiles_ = 0;
+  bool own_shadow_ = false;
+};
+
 }  // namespace
 
 void CheckVideoAvailable() {
@@ -344,9 +481,10 @@ VideoStats RenderVideo(const RecordedRun& run, const VideoOptions& options,
   std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m.get()), mj_deleteData);
   if (!d) throw std::runtime_error("video: MuJoCo could not allocate mjData");
 
+  const Stage stage(m.get(), RobotSpan(m.get(), d.get(), replay.trajectory.qpos[0]));
   mjvScene scene;
   mjv_defaultScene(&scene);
-  mjv_makeScene(m.get(), &scene, 2000);
+  mjv_makeScene(m.get(), &scene, 2000 + stage.extra_geoms());
   mjrContext context;
   mjr_defaultContext(&context);
   mjr_makeContext(m.get(), &context, mjFONTSCALE_100);
@@ -378,7 +516,10 @@ VideoStats RenderVideo(const RecordedRun& run, const VideoOptions& options,
 
   namespace fs = std::filesystem;
   const std::string tmp = path + ".tmp";
-  std::vector<unsigned char> rgb(static_cast<size_t>(3) * options.width * options.height);
+  const size_t pixels = static_cast<size_t>(options.width) * options.height;
+  std::vector<unsigned char> rgb(3 * pixels);
+  std::vector<float> depth(pixels);
+
   VideoStats stats;
   stats.fps = fps;
   // A dead ffmpeg must not kill this process through SIGPIPE: Write() reports it instead.
@@ -390,7 +531,7 @@ VideoStats RenderVideo(const RecordedRun& run, const VideoOptions& options,
   {
     Encoder encoder(ffmpeg, options, fps, tmp);
     FrameWriter writer(encoder, rgb.size());
-    double look_z = 0;
+    double look_z = 0, last_x = 0, speed = 0;
     for (size_t f = 0; f < frames && written; ++f) {
       const Clock::time_point t0 = Clock::now();
       const std::vector<double>& qpos = replay.trajectory.qpos[f];
@@ -398,12 +539,26 @@ VideoStats RenderVideo(const RecordedRun& run, const VideoOptions& options,
       mj_forward(m.get(), d.get());  // before the first frame too, or it is black
       // Follow the torso across the floor; its height only slowly, so the ground stays put.
       const double* p = d->xpos + 3 * torso;
+      // The overlay's speed: the torso's forward progress since the last frame.
+      const double dt = f > 0 ? replay.trajectory.time[f] - replay.trajectory.time[f - 1] : 0;
+      if (dt > 0) speed = (p[0] - last_x) / dt;
+      last_x = p[0];
       look_z = f == 0 ? p[2] : 0.9 * look_z + 0.1 * p[2];
       camera.lookat[0] = p[0];
       camera.lookat[1] = p[1];
       camera.lookat[2] = look_z;
       mjv_updateScene(m.get(), d.get(), &option, nullptr, &camera, mjCAT_ALL, &scene);
+      stage.Dress(scene, camera.lookat);
       mjr_render(viewport, &scene, &context);
+      mjr_readPixels(rgb.data(), depth.data(), viewport, &context);
+      Stage::Sky(rgb, depth, options.width, options.height);
+      mjr_drawPixels(rgb.data(), nullptr, viewport, &context);
+      const bool fallen = f < replay.trajectory.fallen.size() && replay.trajectory.fallen[f] != 0;
+      const std::string values =
+          fmt::format("{}\n{:.2f} s\n{:.2f} m/s\n{}", run.label, replay.trajectory.time[f], speed,
+                      fallen ? "fallen" : "standing");
+      mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, "run\ntime\nspeed\nstate",
+                  values.c_str(), &context);
       mjr_readPixels(rgb.data(), nullptr, viewport, &context);
       stats.render_s += std::chrono::duration<double>(Clock::now() - t0).count();
       written = writer.Put(rgb);

@@ -39,6 +39,26 @@ const frame = execFileSync('ffmpeg', ['-v', 'error', '-i', mp4, '-vf', 'select=e
 const colours = new Set();
 for (let i = 0; i + 2 < frame.length; i += 3) colours.add((frame[i] << 16) | (frame[i + 1] << 8) | frame[i + 2]);
 check(frame.length === 320 * 240 * 3 && colours.size > 50, `middle frame has ${colours.size} colours`);
+// The stage around the robot: a sky above (bluish, not MuJoCo's black), a checker floor below
+// (two shades of grey-blue), the overlay's text at the top left (near-white glyphs on its dark
+// box). Rows come top-down from ffmpeg.
+const px = (x, y) => frame.slice(3 * (y * 320 + x), 3 * (y * 320 + x) + 3);
+let sky = 0, skyAll = 0;
+for (let x = 240; x < 320; x += 2) { const [r, , b] = px(x, 2); skyAll++; if (b > r + 15 && r > 60) sky++; }
+check(sky === skyAll, `the top rows right of the overlay are sky: ${sky} of ${skyAll} pixels bluish`);
+const shades = new Map();
+for (let y = 200; y < 240; y += 2) {
+  for (let x = 0; x < 320; x += 2) {
+    const [r, g, b] = px(x, y);
+    if (b >= r) { const k = Math.round((r + g + b) / 3 / 16); shades.set(k, (shades.get(k) ?? 0) + 1); }
+  }
+}
+const big = [...shades.entries()].filter(([, n]) => n > 200).map(([k]) => k).sort((a, b) => a - b);
+check(big.length >= 2 && big[big.length - 1] - big[0] >= 2,
+  `the floor below is a checker: ${big.length} shades of more than 200 pixels (levels ${big.join(', ')})`);
+let glyphs = 0;
+for (let y = 0; y < 50; y++) for (let x = 0; x < 140; x++) { const [r, g, b] = px(x, y); if (r > 200 && g > 200 && b > 200) glyphs++; }
+check(glyphs > 60, `the overlay's text at the top left: ${glyphs} near-white pixels`);
 
 // GIF.
 const gif = resolve(work, 'best.gif');
