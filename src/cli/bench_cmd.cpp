@@ -41,6 +41,12 @@ void AddBenchOptimizers(CLI::App& bench, int& status) {
   cmd->add_option("--threads", options->threads,
                   "functions: worker threads (0: up to 2); results do not depend on it")
       ->capture_default_str();
+  cmd->footer(
+      "Examples:\n"
+      "  # seed 000's Tables 2-5 (GA, micro-GA, muAIS, musGA on the quadruped)\n"
+      "  evogait bench optimizers seed000 --runs 10\n"
+      "  # every optimizer on the test functions, 5 seeds, as JSON\n"
+      "  evogait bench optimizers functions --seeds 5 --json");
   AddBenchRun(
       *cmd, status,
       [options] {
@@ -62,6 +68,12 @@ void AddBenchThroughput(CLI::App& bench, int& status) {
       ->capture_default_str();
   cmd->add_option("--repeats", options->repeats, "Measurements; medians are reported")
       ->capture_default_str();
+  cmd->footer(
+      "Examples:\n"
+      "  # MuJoCo steps per second of the quadruped, one thread and all\n"
+      "  evogait bench throughput\n"
+      "  # darwin, as JSON\n"
+      "  evogait bench throughput --robot darwin --json");
   AddBenchRun(
       *cmd, status, [options] { return evogait::bench::RunThroughput(*options, &std::cerr); },
       evogait::bench::PrintThroughput);

@@ -24,6 +24,12 @@ void AddBenchGetup(CLI::App& bench, int& status) {
   cmd->add_option("--seed", options->seed, "Seed (same seed, same results)")->capture_default_str();
   cmd->add_option("--workers", options->workers, "Worker threads; results do not depend on it")
       ->capture_default_str();
+  cmd->footer(
+      "Examples:\n"
+      "  # 100 falls each way for the BRAT biped: classified, got up\n"
+      "  evogait bench getup\n"
+      "  # a quicker look on two threads\n"
+      "  evogait bench getup --trials 20 --workers 2");
   AddBenchRun(
       *cmd, status, [options] { return evogait::bench::RunGetupBench(*options, &std::cerr); },
       evogait::bench::PrintGetupBench);

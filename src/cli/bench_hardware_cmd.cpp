@@ -46,6 +46,12 @@ void AddBenchHardware(CLI::App& bench, int& status) {
                   "episode.duration)");
   cmd->add_option("--ramp", o->bench.ramp,
                   "Seconds of the start-up ramp (default: the run's episode.ramp, or 1)");
+  cmd->footer(
+      "Examples:\n"
+      "  # a gait learned for the quadruped, walked on emulated servos\n"
+      "  evogait bench hardware\n"
+      "  # run 3's best gait instead, as JSON\n"
+      "  evogait bench hardware --run 3 --json");
   AddBenchRun(
       *cmd, status,
       [o, cmd] {

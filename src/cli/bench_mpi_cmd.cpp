@@ -31,6 +31,12 @@ void AddBenchMpi(CLI::App& bench, int& status) {
   cmd->add_option("--learn-budget", options->learn_budget,
                   "Evaluations of the learn comparison, 1 thread against 2 ranks (0: none)")
       ->capture_default_str();
+  cmd->footer(
+      "Examples:\n"
+      "  # ranks against threads on this machine (it starts mpirun itself)\n"
+      "  evogait bench mpi\n"
+      "  # darwin, bigger batches, as JSON\n"
+      "  evogait bench mpi --robot darwin --batch 96 --json");
   AddBenchRun(
       *cmd, status,
       [options] {

@@ -69,6 +69,12 @@ void AddBenchRobustness(CLI::App& bench, int& status) {
   cmd->add_option("--nominal-run", o->nominal_run, "A recorded run to score as the nominal gait");
   cmd->add_option("--robust-run", o->robust_run, "A recorded run to score as the robust gait");
   AddDbOption(*cmd, o->db);
+  cmd->footer(
+      "Examples:\n"
+      "  # a nominal and a robust darwin gait, scored in 20 perturbed worlds\n"
+      "  evogait bench robustness --robot darwin\n"
+      "  # score two recorded runs instead of evolving\n"
+      "  evogait bench robustness --robot darwin --nominal-run 3 --robust-run 4");
   AddBenchRun(
       *cmd, status,
       [o] {

@@ -310,6 +310,12 @@ void AddRobot(CLI::App& app, int& status) {
       "pairs, no IMU, no keyframe).");
   AddRobotChoice(*check, o->robot, "ROBOT");
   check->add_flag("--json", o->json, "Print one JSON object");
+  check->footer(
+      "Examples:\n"
+      "  # what evogait reads of a built-in robot\n"
+      "  evogait robot check darwin\n"
+      "  # what it infers of a bare MJCF or URDF, as JSON\n"
+      "  evogait robot check --model my_robot.xml --json");
   check->callback([o, &status] {
     const std::shared_ptr<const Robot> loaded = LoadChosenRobot(o->robot, "robot check", "ROBOT");
     if (o->json) {
@@ -341,6 +347,12 @@ void AddRobot(CLI::App& app, int& status) {
   init->add_flag(
       "--no-stand", o->no_stand,
       "Do not search a standing pose: write the model's (qpos0) as learn --no-stand uses");
+  init->footer(
+      "Examples:\n"
+      "  # a robot folder for a URDF whose meshes are in a ROS package\n"
+      "  evogait robot init --model robot.urdf --mesh-path ~/ros2_ws/src -o my_robot\n"
+      "  # then learn on it\n"
+      "  evogait learn --robot my_robot/robot.toml");
   init->callback([o, &status] {
     CheckWorkers(o->workers, "--workers");
     const int workers =

@@ -81,6 +81,12 @@ void AddServoPlay(CLI::App& servo, int& status) {
   cmd->add_option("--baud", o->baud, "Baud rate (default: [hardware] baud, or 115200)");
   cmd->add_flag("--dry-run", o->dry_run, "Print what would be sent, with times; open no port");
   cmd->add_flag("--json", o->json, "Print the timing as one JSON object at the end");
+  cmd->footer(
+      "Examples:\n"
+      "  # what would be sent, with times, without a port\n"
+      "  evogait servo play 3 --dry-run\n"
+      "  # run 3's best gait on the servo controller at /dev/ttyUSB0, four cycles\n"
+      "  evogait servo play 3 --port /dev/ttyUSB0 --cycles 4");
   cmd->callback([o, cmd, &status] {
     const RecordedRun run = LoadRunWithBest(o->gait.run, o->gait.db, o->gait.rank);
     const Robot& robot = run.resolved.robot();
@@ -176,6 +182,12 @@ void AddServoEmulate(CLI::App& servo, int& status) {
   cmd->add_option("--seconds", o->seconds, "How long to run, s (default 10, at most 3600)")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print the report as one JSON object");
+  cmd->footer(
+      "Examples:\n"
+      "  # a pseudo-terminal speaking the quadruped's servo protocol for 60 s\n"
+      "  evogait servo emulate --robot quadruped --seconds 60\n"
+      "  # then, in another terminal, play a gait into it (its path is printed)\n"
+      "  evogait servo play 3 --port /dev/pts/5");
   cmd->callback([o, cmd, &status] {
     const std::shared_ptr<const Robot> robot =
         LoadChosenRobot(o->robot, "servo emulate", "--robot");
@@ -228,6 +240,12 @@ void AddServo(CLI::App& app, int& status) {
                  "protocol; joints-csv without one)");
   cmd->add_option("-o,--out", o->out, "The file to write (default gait.<format>)");
   cmd->add_flag("--json", o->json, "Print the side file's JSON object on stdout");
+  cmd->footer(
+      "Examples:\n"
+      "  # run 3's gait in the robot's own servo protocol\n"
+      "  evogait servo export 3\n"
+      "  # joint angles as CSV, 100 rows a second, from a learn output folder\n"
+      "  evogait servo export evogait-out --to joints-csv --rate 100 -o gait.csv");
   cmd->callback([o, cmd, &status] {
     const RecordedRun run = LoadRunWithBest(o->gait.run, o->gait.db, o->gait.rank);
     const ServoExportOptions options = ExportOptionsOf(

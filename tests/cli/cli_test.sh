@@ -51,7 +51,10 @@ check throughput-help 0 "$bin" bench throughput --help
 check learn-help 0 "$bin" learn --help
 # The commands people start from end their --help with examples that run as written.
 help_file=$(mktemp)
-for c in learn resume runs show export replay report video sweep table live stand evaluate; do
+for c in learn resume runs show export replay report video sweep table live stand evaluate \
+         dashboard "robot check" "robot init" "servo play" "servo emulate" "servo export" \
+         "bench optimizers" "bench throughput" "bench getup" "bench hardware" "bench mpi" \
+         "bench robustness"; do
   "$bin" $c --help >"$help_file" 2>&1
   grep -q "^Examples:" "$help_file" &&
     grep -q "^  evogait $c\|^  mpirun .*evogait $c\|^  echo .* | evogait $c" "$help_file" ||
