@@ -299,6 +299,12 @@ nlohmann::json LearnConfig::ToJson() const {
   // A duration not given is the robot's, which the run's "resolved" block records as
   // episode_s: one value for the one idea.
   if (!episode_duration_set) j["episode"].erase("duration");
+  // So are a settle not given, a stop on falls that was not turned off and a start standing:
+  // a task may change them (a get-up starts lying, does not stop on falls, settles 1 s), and
+  // "resolved" records what ran.
+  if (!episode_settle_set) j["episode"].erase("settle");
+  if (episode.stop_on_fall) j["episode"].erase("stop_on_fall");
+  if (episode.start_lying == FallDirection::kNone) j["episode"].erase("start_lying");
   if (episode.quantize) j["episode"]["quantize"] = true;
   if (episode.latency > 0) j["episode"]["latency"] = episode.latency;
   if (episode.sequential) j["episode"]["updates"] = "sequential";
@@ -324,8 +330,8 @@ LearnConfig LearnConfig::FromJson(const nlohmann::json& j) {
   // Absent: not given, the robot's own (the run's "resolved" block holds the one it ran).
   c.episode.duration = e.value("duration", EpisodeSettings{}.duration);
   c.episode.control_dt = e.at("control_dt").get<double>();
-  c.episode.settle = e.at("settle").get<double>();
-  c.episode.stop_on_fall = e.at("stop_on_fall").get<bool>();
+  c.episode.settle = e.value("settle", EpisodeSettings{}.settle);
+  c.episode.stop_on_fall = e.value("stop_on_fall", true);
   c.episode.ramp = e.value("ramp", 0.0);
   c.episode.quantize = e.value("quantize", false);
   c.episode.latency = e.value("latency", 0.0);

@@ -13,6 +13,7 @@
 #include "evogait/gait/gait.hpp"
 #include "evogait/optim/registry.hpp"
 #include "evogait/run/task.hpp"
+#include "evogait/sim/falls.hpp"
 
 namespace evogait {
 namespace {
@@ -128,6 +129,9 @@ nlohmann::json ResolvedRun::ConfigJson() const {
                    {"fitness", fitness()},
                    {"budget", setup.budget},
                    {"episode_s", setup.task.episode.duration},
+                   {"settle_s", setup.task.episode.settle},
+                   {"stop_on_fall", setup.task.episode.stop_on_fall},
+                   {"start_lying", FallDirectionName(setup.task.episode.start_lying)},
                    {"gait_settings", gait_settings},
                    {"workers", setup.workers},
                    {"optimizer_settings", optimizer_resolved},

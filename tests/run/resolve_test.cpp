@@ -145,6 +145,36 @@ TEST(ResolveTest, ABareModelWithoutAPoseGetsOneFoundAndRecorded) {
   std::filesystem::remove_all(dir);
 }
 
+// One value per idea: the configuration as given holds no episode setting the task changed
+// without being asked (a get-up's settle, stop on falls, lying start); "resolved" holds what
+// ran, and the configuration reads back the same.
+TEST(ResolveTest, ARunRecordsWhatItsEpisodesRanOnce) {
+  LearnConfig c;
+  c.robot = "brat";
+  c.task = "getup-back";
+  c.budget = 6;
+  const nlohmann::json j = Resolve(c).ConfigJson();
+  for (const char* key : {"duration", "settle", "stop_on_fall", "start_lying"}) {
+    EXPECT_FALSE(j["episode"].contains(key)) << key << " in " << j["episode"].dump();
+  }
+  EXPECT_EQ(j["resolved"]["episode_s"], 5.0);
+  EXPECT_EQ(j["resolved"]["settle_s"], 1.0);
+  EXPECT_EQ(j["resolved"]["stop_on_fall"], false);
+  EXPECT_EQ(j["resolved"]["start_lying"], "back");
+  EXPECT_EQ(LearnConfig::FromJson(j).ToJson(), c.ToJson());
+
+  LearnConfig walk;
+  walk.Set("episode.settle=0.2");
+  walk.Set("episode.stop_on_fall=false");
+  const nlohmann::json w = Resolve(walk).ConfigJson();
+  EXPECT_EQ(w["episode"]["settle"], 0.2);
+  EXPECT_EQ(w["episode"]["stop_on_fall"], false);
+  EXPECT_EQ(w["resolved"]["settle_s"], 0.2);
+  EXPECT_EQ(w["resolved"]["stop_on_fall"], false);
+  EXPECT_EQ(w["resolved"]["start_lying"], "none");
+  EXPECT_EQ(LearnConfig::FromJson(w).ToJson(), walk.ToJson());
+}
+
 TEST(ResolveTest, WorkersAndBudgetDefaultsAreResolved) {
   LearnConfig c = Tiny(0);
   c.budget = 0;
