@@ -37,7 +37,7 @@ d = json.load(open(sys.argv[1]))
 db = sqlite3.connect(sys.argv[2])
 assert len(d["runs"]) == 1 and d["sweep"] is None, d.keys()
 r = d["runs"][0]
-assert r["name"].startswith("run 1"), r["name"]
+assert r["name"] == "quadruped-oscillator-cmaes #1", r["name"]  # name #id
 gens = db.execute("SELECT count(*) FROM generations WHERE run_id = 1").fetchone()[0]
 assert len(r["log"]["best"]) == gens > 0, (len(r["log"]["best"]), gens)
 best = db.execute("SELECT max(fitness) FROM individuals WHERE run_id = 1").fetchone()[0]
@@ -53,7 +53,11 @@ report_data "$dir/r2.html" >"$dir/r2.json"
 python3 - "$dir/r2.json" <<'PY' || fail=1
 import json, sys
 runs = json.load(open(sys.argv[1]))["runs"]
-assert [r["name"] for r in runs][0::2] == ["run1", "nodb"], [r["name"] for r in runs]
+# name #id, from its folder as from the database (the second time "(2)"); a --no-db run has no
+# id: its folder tells it apart.
+names = [r["name"] for r in runs]
+assert names[:2] == ["quadruped-oscillator-cmaes #1", "quadruped-oscillator-cmaes #1 (2)"], names
+assert names[2].startswith("quadruped-oscillator-cmaes (") and names[2].endswith("/nodb)"), names
 assert runs[0]["best"]["fitness"] == runs[1]["best"]["fitness"], (runs[0]["best"], runs[1]["best"])
 assert runs[0]["parameters"] == runs[1]["parameters"]
 PY
