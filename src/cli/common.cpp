@@ -276,6 +276,11 @@ RunRecord LearnWithProgress(const ResolvedRun& run, Recording& recording,
     if (run.setup.live.enabled) {
       throw std::invalid_argument("--mpi: a live run has one robot; it runs without MPI");
     }
+    if (run.setup.task.fitness->race().episodes > 0) {
+      throw std::invalid_argument(
+          "--mpi: fitness.race races a generation's episodes in one process; it runs without "
+          "MPI (sweep --mpi races inside each rank's runs)");
+    }
     ShareRun(*world, run, mpi_settings->workers);
     mpi_evaluator =
         std::make_unique<mpi::Evaluator>(*world, run.setup.task, run.setup.seed, *mpi_settings);

@@ -4,15 +4,17 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
 namespace evogait {
 
-// Persistent workers, each owning one Episode. A generation is handed out index by index
+// Persistent workers, each owning one Episode. A batch of jobs is handed out index by index
 // through an atomic counter; results land by index, so order never depends on scheduling.
 struct Evaluator::Pool {
   Evaluator* owner = nullptr;
@@ -21,20 +23,17 @@ struct Evaluator::Pool {
   std::mutex mutex;
   std::condition_variable start_cv, done_cv;
   bool stopping = false;
-  uint64_t batch = 0;  // incremented per generation; workers wait for a new one
-  const std::vector<Genome>* genomes = nullptr;
-  std::vector<Evaluation>* results = nullptr;
-  int64_t generation = 0;
-  int64_t first_index = 0;  // the index of genomes[0] in its generation
+  uint64_t batch = 0;  // incremented per batch; workers wait for a new one
+  size_t count = 0;
+  const std::function<void(Episode&, size_t)>* job = nullptr;
   std::atomic<size_t> next{0};
   int active = 0;
   std::exception_ptr error;
 
   void Work(Episode& episode) {
-    for (size_t i = next.fetch_add(1); i < genomes->size(); i = next.fetch_add(1)) {
+    for (size_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) {
       try {
-        (*results)[i] =
-            owner->Run(episode, (*genomes)[i], generation, first_index + static_cast<int64_t>(i));
+        (*job)(episode, i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!error) error = std::current_exception();
@@ -55,6 +54,27 @@ struct Evaluator::Pool {
       std::lock_guard<std::mutex> lock(mutex);
       if (--active == 0) done_cv.notify_all();
     }
+  }
+
+  // Runs job(episode, i) for every i < n on all workers, the calling thread included.
+  void ForEach(size_t n, const std::function<void(Episode&, size_t)>& f) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      count = n;
+      job = &f;
+      next = 0;
+      error = nullptr;
+      active = static_cast<int>(episodes.size()) - 1;
+      ++batch;
+    }
+    start_cv.notify_all();
+    Work(*episodes[0]);
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      done_cv.wait(lock, [&] { return active == 0; });
+      job = nullptr;
+    }
+    if (error) std::rethrow_exception(error);
   }
 };
 
@@ -83,24 +103,28 @@ Evaluator::~Evaluator() {
   for (std::thread& t : pool_->threads) t.join();
 }
 
-Evaluation Evaluator::Run(Episode& episode, const Genome& genome, int64_t generation,
-                          int64_t index) {
+std::vector<Metrics> Evaluator::Episodes(Episode& episode, const Genome& genome, int64_t generation,
+                                         int64_t index, int begin, int end) const {
   const Fitness& fitness = *task_.fitness;
-  std::unique_ptr<GaitController> controller = task_.gait->Controller(*task_.robot, genome);
   std::vector<Metrics> runs;
-  runs.reserve(fitness.episodes());
-  for (int e = 0; e < fitness.episodes(); ++e) {
+  runs.reserve(end - begin);
+  for (int e = begin; e < end; ++e) {
     // The evaluation's own stream: (seed, generation, index, episode); with common random
     // numbers the generation's, one index no candidate has standing for all of them.
     const uint64_t who =
         fitness.randomization().common ? ~uint64_t{0} : static_cast<uint64_t>(index);
     Rng rng =
         Rng::Derive(seed_, {static_cast<uint64_t>(generation), who, static_cast<uint64_t>(e)});
-    if (e > 0) controller = task_.gait->Controller(*task_.robot, genome);
+    std::unique_ptr<GaitController> controller = task_.gait->Controller(*task_.robot, genome);
     runs.push_back(episode.Run(*controller, task_.episode, fitness.randomization(), &rng));
   }
+  return runs;
+}
+
+Evaluation Evaluator::Scored(std::vector<Metrics> runs) const {
+  const Fitness& fitness = *task_.fitness;
   Evaluation out;
-  out.episodes = fitness.episodes();
+  out.episodes = static_cast<int>(runs.size());
   out.fitness = fitness.Score(runs, &out.flags);
   // Report the episode that decided the score: the worst of them (Algorithm 1's f_i).
   size_t worst = 0;
@@ -125,7 +149,8 @@ Evaluation Evaluator::EvaluateOne(const Genome& genome, int64_t generation, int6
   if (worker < 0 || worker >= workers_) {
     throw std::invalid_argument(fmt::format("worker must be in [0, {}), got {}", workers_, worker));
   }
-  Evaluation e = Run(*pool_->episodes[worker], genome, generation, index);
+  Evaluation e = Scored(
+      Episodes(*pool_->episodes[worker], genome, generation, index, 0, task_.fitness->episodes()));
   episodes_run_ += e.episodes;
   return e;
 }
@@ -135,29 +160,46 @@ std::vector<Evaluation> Evaluator::Evaluate(const std::vector<Genome>& genomes, 
   if (first_index < 0) {
     throw std::invalid_argument(fmt::format("first_index must be >= 0, got {}", first_index));
   }
-  std::vector<Evaluation> results(genomes.size());
-  Pool& p = *pool_;
-  {
-    std::lock_guard<std::mutex> lock(p.mutex);
-    p.genomes = &genomes;
-    p.results = &results;
-    p.generation = generation;
-    p.first_index = first_index;
-    p.next = 0;
-    p.error = nullptr;
-    p.active = workers_ - 1;
-    ++p.batch;
+  const Fitness& fitness = *task_.fitness;
+  const int m = fitness.episodes();
+  const size_t n = genomes.size();
+  const auto index = [&](size_t i) { return first_index + static_cast<int64_t>(i); };
+  std::vector<std::vector<Metrics>> runs(n);
+  const Race& race = fitness.race();
+  const int first = race.episodes > 0 ? race.episodes : m;
+  pool_->ForEach(n, [&](Episode& episode, size_t i) {
+    runs[i] = Episodes(episode, genomes[i], generation, index(i), 0, first);
+  });
+  if (race.episodes > 0 && n > 0) {
+    // The race: whoever is among the best `top` so far and has episodes left runs them all,
+    // until the best `top` have run every one (Race).
+    const size_t top = std::clamp<size_t>(
+        static_cast<size_t>(std::ceil(race.top * static_cast<double>(n) - 1e-9)), 1, n);
+    std::vector<double> score(n);
+    std::vector<size_t> order(n), go;
+    for (;;) {
+      for (size_t i = 0; i < n; ++i) score[i] = fitness.Score(runs[i]);
+      for (size_t i = 0; i < n; ++i) order[i] = i;
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t a, size_t b) { return score[a] > score[b]; });
+      go.clear();
+      for (size_t k = 0; k < top; ++k) {
+        if (static_cast<int>(runs[order[k]].size()) < m) go.push_back(order[k]);
+      }
+      if (go.empty()) break;
+      pool_->ForEach(go.size(), [&](Episode& episode, size_t k) {
+        const size_t i = go[k];
+        std::vector<Metrics> rest = Episodes(episode, genomes[i], generation, index(i),
+                                             static_cast<int>(runs[i].size()), m);
+        for (Metrics& r : rest) runs[i].push_back(std::move(r));
+      });
+    }
   }
-  p.start_cv.notify_all();
-  p.Work(*p.episodes[0]);
-  {
-    std::unique_lock<std::mutex> lock(p.mutex);
-    p.done_cv.wait(lock, [&] { return p.active == 0; });
-    p.genomes = nullptr;
-    p.results = nullptr;
+  std::vector<Evaluation> results(n);
+  for (size_t i = 0; i < n; ++i) {
+    results[i] = Scored(std::move(runs[i]));
+    episodes_run_ += results[i].episodes;
   }
-  if (p.error) std::rethrow_exception(p.error);
-  for (const Evaluation& e : results) episodes_run_ += e.episodes;
   return results;
 }
 

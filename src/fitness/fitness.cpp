@@ -92,7 +92,8 @@ double Fitness::ScoreOne(const Metrics& m, EvaluationFlags* flags) const {
 }
 
 double Fitness::Score(std::span<const Metrics> episodes, EvaluationFlags* flags) const {
-  if (episodes.size() != static_cast<size_t>(episodes_)) {
+  const size_t least = race_.episodes > 0 ? 1 : static_cast<size_t>(episodes_);
+  if (episodes.size() < least || episodes.size() > static_cast<size_t>(episodes_)) {
     throw std::invalid_argument(fmt::format("{}: Score() got {} episodes, the function needs {}",
                                             name_, episodes.size(), episodes_));
   }
@@ -161,10 +162,13 @@ struct Aggregate {
 
 class Robust final : public Fitness {
  public:
-  Robust(int m, double delta_max, Realism realism, Randomization randomization, Aggregate aggregate)
+  Robust(int m, double delta_max, Realism realism, Randomization randomization, Aggregate aggregate,
+         Race race)
       : Fitness("robust", m, realism, randomization),
         delta_max_(delta_max),
-        aggregate_(std::move(aggregate)) {}
+        aggregate_(std::move(aggregate)) {
+    set_race(race);
+  }
 
  private:
   double DoScore(const Metrics& m) const override {
@@ -190,6 +194,10 @@ class Robust final : public Fitness {
     if (r.common) j["common_worlds"] = true;
     if (aggregate_.kind == "quantile") j["quantile"] = aggregate_.quantile;
     if (aggregate_.kind == "mean-sd") j["k"] = aggregate_.k;
+    if (race().episodes > 0) {
+      j["race"] = race().episodes;
+      j["race_top"] = race().top;
+    }
     return j;
   }
   double delta_max_;
@@ -312,8 +320,24 @@ std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::js
     aggregate.kind = r.String("aggregate", "min", {"min", "quantile", "mean-sd"});
     if (aggregate.kind == "quantile") aggregate.quantile = r.RealIn("quantile", 0.25, 0, 1);
     if (aggregate.kind == "mean-sd") aggregate.k = r.RealAtLeast("k", 1.0, 0);
-    out =
-        std::make_unique<Robust>(static_cast<int>(m), delta_max, realism, rz, std::move(aggregate));
+    Race race;
+    race.episodes = static_cast<int>(r.IntAtLeast("race", 0, 0));
+    race.top = r.RealIn("race_top", race.top, 0, 1);
+    if (race.episodes > 0 && race.episodes >= m) {
+      throw std::invalid_argument(fmt::format(
+          "robust: setting 'race' must be below episodes ({}), got {}", m, race.episodes));
+    }
+    if (race.episodes > 0 && aggregate.kind != "min") {
+      // Only the minimum never rises with more episodes: the race is exact for it alone.
+      throw std::invalid_argument(fmt::format(
+          "robust: setting 'race' needs aggregate min, got aggregate {}", aggregate.kind));
+    }
+    if (race.episodes > 0 && !(race.top > 0)) {
+      throw std::invalid_argument(
+          fmt::format("robust: setting 'race_top' must be > 0, got {}", race.top));
+    }
+    out = std::make_unique<Robust>(static_cast<int>(m), delta_max, realism, rz,
+                                   std::move(aggregate), race);
   } else if (name == "tracking") {
     const double speed = r.Real("speed", 0.2);
     const double kp = r.RealAtLeast("kp", 1.0, 0);

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../gait/gait_models.hpp"
+#include "../test_util.hpp"
 
 namespace evogait {
 namespace {
@@ -76,6 +79,59 @@ TEST(EvaluatorTest, CommonWorldsAreTheGenerationsNotTheCandidates) {
   ExpectSame(ea, b.Evaluate(batch, 5));
   EXPECT_EQ(a.EvaluateOne(batch[0], 5, 3).metrics.foot_forward, ea[0].metrics.foot_forward);
   EXPECT_NE(a.EvaluateOne(batch[0], 6, 0).metrics.foot_forward, ea[0].metrics.foot_forward);
+}
+
+// The race: the best half is what every candidate running all M episodes gives, in the same
+// order and to the bit; the others ran fewer episodes and keep the (higher or equal) minimum of
+// those; the workers change nothing.
+TEST(EvaluatorTest, ARaceDecidesTheBestShareExactlyWithFewerEpisodes) {
+  const Task full = QuadTask("robust", {{"episodes", 4}});
+  const Task raced = QuadTask("robust", {{"episodes", 4}, {"race", 1}, {"race_top", 0.5}});
+  EXPECT_EQ(raced.fitness->settings()["race"], 1);
+  EXPECT_FALSE(full.fitness->settings().contains("race"));
+  const std::vector<Genome> batch = Batch(full, 10);
+  Evaluator all(full, 2, 7), one(raced, 1, 7), three(raced, 3, 7);
+  const std::vector<Evaluation> f = all.Evaluate(batch, 2);
+  const std::vector<Evaluation> r = one.Evaluate(batch, 2);
+  ExpectSame(r, three.Evaluate(batch, 2));
+  EXPECT_EQ(one.episodes_run(), three.episodes_run());
+  EXPECT_LT(one.episodes_run(), all.episodes_run());
+
+  auto ranked = [](const std::vector<Evaluation>& e) {
+    std::vector<size_t> order(e.size());
+    for (size_t i = 0; i < e.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return e[a].fitness > e[b].fitness; });
+    return order;
+  };
+  const std::vector<size_t> best_full = ranked(f), best_raced = ranked(r);
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(best_raced[k], best_full[k]) << k;
+    EXPECT_EQ(r[best_raced[k]].fitness, f[best_full[k]].fitness) << k;
+    EXPECT_EQ(r[best_raced[k]].episodes, 4) << k;
+  }
+  int short_runs = 0;
+  for (size_t i = 0; i < batch.size(); ++i) {
+    EXPECT_GE(r[i].fitness, f[i].fitness) << i;  // the minimum of fewer episodes
+    if (r[i].episodes < 4) ++short_runs;
+  }
+  EXPECT_GT(short_runs, 0);
+}
+
+TEST(EvaluatorTest, RaceSettingsAreChecked) {
+  using test::ErrorOf;
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"episodes", 3}, {"race", 3}});
+            }),
+            "robust: setting 'race' must be below episodes (3), got 3");
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"race", 1}, {"aggregate", "quantile"}});
+            }),
+            "robust: setting 'race' needs aggregate min, got aggregate quantile");
+  EXPECT_EQ(ErrorOf([] {
+              MakeFitness("robust", {{"race", 1}, {"race_top", 0}});
+            }),
+            "robust: setting 'race_top' must be > 0, got 0");
 }
 
 TEST(EvaluatorTest, RefusesBadArguments) {

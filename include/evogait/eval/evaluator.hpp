@@ -49,6 +49,7 @@ class Evaluator {
   Evaluator& operator=(const Evaluator&) = delete;
 
   // genomes[k] is index first_index + k of its generation: a batch can be the middle of one.
+  // A fitness that races (Fitness::race()) races within the batch.
   std::vector<Evaluation> Evaluate(const std::vector<Genome>& genomes, int64_t generation,
                                    int64_t first_index = 0);
   // One evaluation on the calling thread with worker `worker`'s Episode (replay, tests, and
@@ -66,7 +67,10 @@ class Evaluator {
 
  private:
   struct Pool;
-  Evaluation Run(Episode& episode, const Genome& genome, int64_t generation, int64_t index);
+  // Episodes [begin, end) of one evaluation, each with its own stream.
+  std::vector<Metrics> Episodes(Episode& episode, const Genome& genome, int64_t generation,
+                                int64_t index, int begin, int end) const;
+  Evaluation Scored(std::vector<Metrics> runs) const;
 
   Task task_;
   int workers_;

@@ -45,6 +45,17 @@ struct EvaluationFlags {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(EvaluationFlags, fell, crawling, shuffling, sliding,
                                                 straining, unstable)
 
+// Racing the episodes of a generation (fitness robust's race, race_top): every candidate runs
+// `episodes` episodes first; then, round by round, those among the best `top` share of the
+// batch by their score so far that have not run all of theirs run the rest, until the best
+// `top` share have all run every episode. With the minimum as the aggregate more episodes can
+// only lower a score, so that share and its order are exactly what every candidate running all
+// its episodes would give; the others keep the score of the episodes they ran.
+struct Race {
+  int episodes = 0;  // episodes of the first round; 0: no race
+  double top = 0.5;  // the share decided exactly (CMA-ES's default mu is half of lambda)
+};
+
 // A fitness function over the metrics of a candidate's episodes; always maximized. An
 // unstable episode scores kUnstableFitness whatever the function.
 class Fitness {
@@ -56,8 +67,10 @@ class Fitness {
   // True when the episodes run under randomized physics.
   const Randomization& randomization() const { return randomization_; }
   const Realism& realism() const { return realism_; }
+  const Race& race() const { return race_; }
 
-  // Scores one candidate from its episodes (episodes().size() of them).
+  // Scores one candidate from its episodes (episodes().size() of them; under a race as few as
+  // one).
   double Score(std::span<const Metrics> episodes, EvaluationFlags* flags = nullptr) const;
   // The score of one episode alone, realism factor included (Algorithm 1's f_i).
   double ScoreOne(const Metrics& m, EvaluationFlags* flags = nullptr) const;
@@ -67,6 +80,7 @@ class Fitness {
 
  protected:
   Fitness(std::string name, int episodes, Realism realism, Randomization randomization);
+  void set_race(const Race& race) { race_ = race; }
 
  private:
   // The fitness of one episode before the realism factor.
@@ -79,13 +93,15 @@ class Fitness {
   int episodes_;
   Realism realism_;
   Randomization randomization_;
+  Race race_;
 };
 
 // Fitness functions by name:
 //   distance-stability  seed 002 eq. (1)-(2): delta / (1 + theta), delta = furthest foot in
 //                       ground contact, theta = sqrt(var roll + var pitch + var yaw)
 //   robust              seed 002 Algorithm 1: M episodes under randomized physics, delta
-//                       clamped at delta_max, the worst of the M
+//                       clamped at delta_max, the worst of the M (or a lower quantile, or
+//                       mean - k sd); race=K races the generation's episodes (Race)
 //   tracking            seed 001 eq. (5): 1 / (1 + F), F the mean squared error of the torso
 //                       against a reference moving straight ahead at a set speed and height
 //   speed               mean forward speed of the torso, m/s
