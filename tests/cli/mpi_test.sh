@@ -175,6 +175,9 @@ says no-root-work-alone "--mpi-no-work-on-root: with one rank nobody would evalu
 check bad-timeout 2 "${mpirun[@]}" -np 2 "$bin" learn "${tiny[@]}" --mpi --mpi-timeout 0 \
   --no-db --out "$work/x"
 says bad-timeout "--mpi-timeout must be > 0 s, got 0"
+check race-refused 2 "${mpirun[@]}" -np 2 "$bin" learn "${tiny[@]}" --mpi --fitness robust \
+  --set fitness.race=1 --no-db --out "$work/x"
+says race-refused "--mpi: fitness.race races a generation's episodes in one process"
 
 # mpirun binds each of two ranks to one core by default: a rank of two threads there is warned.
 if [ "$(nproc)" -ge 2 ]; then
