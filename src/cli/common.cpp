@@ -281,6 +281,11 @@ RunRecord LearnWithProgress(const ResolvedRun& run, Recording& recording,
           "--mpi: fitness.race races a generation's episodes in one process; it runs without "
           "MPI (sweep --mpi races inside each rank's runs)");
     }
+    if (run.setup.task.fitness->curriculum().full_at > 0) {
+      throw std::invalid_argument(
+          "--mpi: fitness.curriculum widens the ranges in one process; it runs without MPI "
+          "(sweep --mpi runs it inside each rank's runs)");
+    }
     ShareRun(*world, run, mpi_settings->workers);
     mpi_evaluator =
         std::make_unique<mpi::Evaluator>(*world, run.setup.task, run.setup.seed, *mpi_settings);

@@ -106,6 +106,8 @@ Evaluator::~Evaluator() {
 std::vector<Metrics> Evaluator::Episodes(Episode& episode, const Genome& genome, int64_t generation,
                                          int64_t index, int begin, int end) const {
   const Fitness& fitness = *task_.fitness;
+  const Randomization ranges =
+      width_ < 1 ? fitness.randomization().Narrowed(width_) : fitness.randomization();
   std::vector<Metrics> runs;
   runs.reserve(end - begin);
   for (int e = begin; e < end; ++e) {
@@ -116,7 +118,7 @@ std::vector<Metrics> Evaluator::Episodes(Episode& episode, const Genome& genome,
     Rng rng =
         Rng::Derive(seed_, {static_cast<uint64_t>(generation), who, static_cast<uint64_t>(e)});
     std::unique_ptr<GaitController> controller = task_.gait->Controller(*task_.robot, genome);
-    runs.push_back(episode.Run(*controller, task_.episode, fitness.randomization(), &rng));
+    runs.push_back(episode.Run(*controller, task_.episode, ranges, &rng));
   }
   return runs;
 }
@@ -140,6 +142,22 @@ Evaluation Evaluator::Scored(std::vector<Metrics> runs) const {
   return out;
 }
 
+void Evaluator::set_width(double width) {
+  if (!(width >= 0 && width <= 1)) {
+    throw std::invalid_argument(fmt::format("width must be in [0, 1], got {}", width));
+  }
+  width_ = width;
+}
+
+int Evaluator::EpisodeCount() const {
+  // A curriculum on nominal physics: the M episodes would all be the same one.
+  const Fitness& fitness = *task_.fitness;
+  if (fitness.curriculum().full_at > 0 && !fitness.randomization().Narrowed(width_).active()) {
+    return 1;
+  }
+  return fitness.episodes();
+}
+
 void Evaluator::set_interrupt(const std::function<bool()>& interrupt) {
   for (const std::unique_ptr<Episode>& e : pool_->episodes) e->set_interrupt(interrupt);
 }
@@ -149,8 +167,8 @@ Evaluation Evaluator::EvaluateOne(const Genome& genome, int64_t generation, int6
   if (worker < 0 || worker >= workers_) {
     throw std::invalid_argument(fmt::format("worker must be in [0, {}), got {}", workers_, worker));
   }
-  Evaluation e = Scored(
-      Episodes(*pool_->episodes[worker], genome, generation, index, 0, task_.fitness->episodes()));
+  Evaluation e =
+      Scored(Episodes(*pool_->episodes[worker], genome, generation, index, 0, EpisodeCount()));
   episodes_run_ += e.episodes;
   return e;
 }
@@ -161,12 +179,12 @@ std::vector<Evaluation> Evaluator::Evaluate(const std::vector<Genome>& genomes, 
     throw std::invalid_argument(fmt::format("first_index must be >= 0, got {}", first_index));
   }
   const Fitness& fitness = *task_.fitness;
-  const int m = fitness.episodes();
+  const int m = EpisodeCount();
   const size_t n = genomes.size();
   const auto index = [&](size_t i) { return first_index + static_cast<int64_t>(i); };
   std::vector<std::vector<Metrics>> runs(n);
   const Race& race = fitness.race();
-  const int first = race.episodes > 0 ? race.episodes : m;
+  const int first = race.episodes > 0 ? std::min(race.episodes, m) : m;
   pool_->ForEach(n, [&](Episode& episode, size_t i) {
     runs[i] = Episodes(episode, genomes[i], generation, index(i), 0, first);
   });

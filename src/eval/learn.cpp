@@ -87,7 +87,16 @@ LearnResult Learn(const LearnSetup& setup, const LearnHooks& hooks) {
   // stops here instead of running one generation more than the run never interrupted.
   std::vector<std::string> stop;
   if (resume && resume->generation > 0) stop = stop_reasons(loop.wall_s);
+  // A curriculum widens the ranges with the best generation median so far (Curriculum).
+  const double full_at = setup.task.fitness->curriculum().full_at;
+  if (full_at > 0 && !evaluator) {
+    throw std::invalid_argument(
+        "fitness.curriculum widens the ranges generation by generation on this process's "
+        "threads: not with a live run or --mpi");
+  }
+  auto width = [&] { return std::clamp(loop.curriculum_median / full_at, 0.0, 1.0); };
   while (stop.empty()) {
+    if (full_at > 0) evaluator->set_width(width());
     const std::vector<Genome> asked = optimizer->Ask();
     std::vector<Genome> genomes;
     genomes.reserve(asked.size());
@@ -113,6 +122,8 @@ LearnResult Learn(const LearnSetup& setup, const LearnHooks& hooks) {
         loop.best_genome = genomes[i];
       }
     }
+    const double width_used = full_at > 0 ? width() : 1.0;
+    if (full_at > 0) loop.curriculum_median = std::max(loop.curriculum_median, Median(fitness));
     optimizer->Tell(asked, fitness);
     loop.evaluations = optimizer->evaluations();
     loop.wall_s = elapsed();
@@ -133,6 +144,7 @@ LearnResult Learn(const LearnSetup& setup, const LearnHooks& hooks) {
     g.evaluations_per_s = own_s > 0 ? own_evals / own_s : 0;
     if (live) g.sim_s = live->counters().sim_time_s;
     g.stats = optimizer->stats();
+    if (full_at > 0) g.stats["curriculum_width"] = width_used;
     result.log.push_back(g);
     if (hooks.progress) hooks.progress(g);
 

@@ -92,7 +92,8 @@ double Fitness::ScoreOne(const Metrics& m, EvaluationFlags* flags) const {
 }
 
 double Fitness::Score(std::span<const Metrics> episodes, EvaluationFlags* flags) const {
-  const size_t least = race_.episodes > 0 ? 1 : static_cast<size_t>(episodes_);
+  const size_t least =
+      race_.episodes > 0 || curriculum_.full_at > 0 ? 1 : static_cast<size_t>(episodes_);
   if (episodes.size() < least || episodes.size() > static_cast<size_t>(episodes_)) {
     throw std::invalid_argument(fmt::format("{}: Score() got {} episodes, the function needs {}",
                                             name_, episodes.size(), episodes_));
@@ -163,11 +164,12 @@ struct Aggregate {
 class Robust final : public Fitness {
  public:
   Robust(int m, double delta_max, Realism realism, Randomization randomization, Aggregate aggregate,
-         Race race)
+         Race race, Curriculum curriculum)
       : Fitness("robust", m, realism, randomization),
         delta_max_(delta_max),
         aggregate_(std::move(aggregate)) {
     set_race(race);
+    set_curriculum(curriculum);
   }
 
  private:
@@ -198,6 +200,7 @@ class Robust final : public Fitness {
       j["race"] = race().episodes;
       j["race_top"] = race().top;
     }
+    if (curriculum().full_at > 0) j["curriculum"] = curriculum().full_at;
     return j;
   }
   double delta_max_;
@@ -336,8 +339,10 @@ std::unique_ptr<Fitness> MakeFitness(const std::string& name, const nlohmann::js
       throw std::invalid_argument(
           fmt::format("robust: setting 'race_top' must be > 0, got {}", race.top));
     }
+    Curriculum curriculum;
+    curriculum.full_at = r.RealAtLeast("curriculum", 0, 0);
     out = std::make_unique<Robust>(static_cast<int>(m), delta_max, realism, rz,
-                                   std::move(aggregate), race);
+                                   std::move(aggregate), race, curriculum);
   } else if (name == "tracking") {
     const double speed = r.Real("speed", 0.2);
     const double kp = r.RealAtLeast("kp", 1.0, 0);

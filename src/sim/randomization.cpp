@@ -5,6 +5,7 @@
 
 #include "evogait/sim/randomization.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "randomize.hpp"
@@ -14,6 +15,23 @@ namespace evogait {
 bool Randomization::active() const {
   return friction_lo != 1 || friction_hi != 1 || mass_lo != 1 || mass_hi != 1 || gain_lo != 1 ||
          gain_hi != 1 || latency_lo != 0 || latency_hi != 0 || SagsTorque();
+}
+
+Randomization Randomization::Narrowed(double width) const {
+  const double w = std::clamp(width, 0.0, 1.0);
+  auto towards = [w](double v, double nominal) { return nominal + w * (v - nominal); };
+  Randomization r = *this;
+  r.friction_lo = towards(friction_lo, 1);
+  r.friction_hi = towards(friction_hi, 1);
+  r.mass_lo = towards(mass_lo, 1);
+  r.mass_hi = towards(mass_hi, 1);
+  r.gain_lo = towards(gain_lo, 1);
+  r.gain_hi = towards(gain_hi, 1);
+  r.torque_lo = towards(torque_lo, 1);
+  r.torque_hi = towards(torque_hi, 1);
+  r.latency_lo = towards(latency_lo, 0);
+  r.latency_hi = towards(latency_hi, 0);
+  return r;
 }
 
 namespace sim {

@@ -178,6 +178,9 @@ says bad-timeout "--mpi-timeout must be > 0 s, got 0"
 check race-refused 2 "${mpirun[@]}" -np 2 "$bin" learn "${tiny[@]}" --mpi --fitness robust \
   --set fitness.race=1 --no-db --out "$work/x"
 says race-refused "--mpi: fitness.race races a generation's episodes in one process"
+check curriculum-refused 2 "${mpirun[@]}" -np 2 "$bin" learn "${tiny[@]}" --mpi \
+  --fitness robust --set fitness.curriculum=1 --no-db --out "$work/x"
+says curriculum-refused "--mpi: fitness.curriculum widens the ranges in one process"
 
 # mpirun binds each of two ranks to one core by default: a rank of two threads there is warned.
 if [ "$(nproc)" -ge 2 ]; then

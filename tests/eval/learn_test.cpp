@@ -196,6 +196,52 @@ TEST(LearnResumeTest, ResumingFromAGenerationIsBitIdenticalToTheRunNeverInterrup
   }
 }
 
+// A curriculum starts on nominal physics (one episode an evaluation), widens with the best
+// median so far, never narrows, records its width, and resumes to the bit.
+TEST(LearnTest, ACurriculumWidensFromNominalAndResumesBitIdentical) {
+  LearnSetup config = Tiny(2);
+  config.task.fitness =
+      MakeFitness("robust", {{"episodes", 2}, {"curriculum", 0.5}, {"friction", {0.5, 1.5}}});
+  config.budget = 40;
+  Captured whole;
+  const LearnResult straight = Learn(config, Capture(whole));
+  ASSERT_GE(straight.log.size(), 3u);
+  EXPECT_EQ(straight.log[0].stats.at("curriculum_width"), 0.0);
+  EXPECT_EQ(whole.loops[0].episodes, static_cast<int64_t>(whole.genomes[0].size()));
+  double before = 0;
+  for (const GenerationStats& g : straight.log) {
+    EXPECT_GE(g.stats.at("curriculum_width"), before);
+    before = g.stats.at("curriculum_width");
+  }
+  EXPECT_GT(before, 0);
+  EXPECT_GT(straight.episodes, straight.evaluations);  // two episodes once the ranges widen
+
+  LearnCheckpoint cp;
+  cp.generation = 2;
+  cp.optimizer_state = whole.states[1];
+  cp.loop = nlohmann::json::parse(nlohmann::json(whole.loops[1]).dump()).get<LearnLoopState>();
+  cp.log = {straight.log[0], straight.log[1]};
+  Captured rest;
+  LearnHooks hooks = Capture(rest);
+  hooks.resume = &cp;
+  const LearnResult resumed = Learn(config, hooks);
+  ASSERT_EQ(rest.fitness.size() + 2, whole.fitness.size());
+  for (size_t g = 0; g < rest.fitness.size(); ++g) {
+    EXPECT_EQ(rest.fitness[g], whole.fitness[g + 2]) << "generation " << g + 3;
+  }
+  EXPECT_EQ(resumed.log.back().stats, straight.log.back().stats);
+  EXPECT_EQ(resumed.episodes, straight.episodes);
+
+  config.task.fitness = MakeFitness("robust", {{"curriculum", 1}});
+  LearnHooks outside;
+  outside.evaluate = [](const std::vector<Genome>& g, int64_t) {
+    return std::vector<Evaluation>(g.size());
+  };
+  EXPECT_EQ(test::ErrorOf([&] { Learn(config, outside); }),
+            "fitness.curriculum widens the ranges generation by generation on this process's "
+            "threads: not with a live run or --mpi");
+}
+
 TEST(LearnResumeTest, AResumedRunThatHadAlreadyStoppedRunsNoExtraGeneration) {
   const LearnSetup config = Tiny(1);
   Captured whole;

@@ -649,5 +649,25 @@ TEST(Episode, PerStepLoopDoesNotAllocate) {
   EXPECT_EQ(count(0.5), count(3.0));
 }
 
+// A curriculum's stage: the ranges pulled towards the nominal world (multipliers to 1,
+// latency to 0) by the share asked; 0 is nominal physics.
+TEST(RandomizationTest, NarrowedRangesMoveTowardsTheNominalWorld) {
+  Randomization r;
+  r.friction_lo = 0.5;
+  r.friction_hi = 1.5;
+  r.latency_lo = r.latency_hi = 0.04;
+  r.torque_lo = 0.8;
+  r.common = true;
+  const Randomization half = r.Narrowed(0.5);
+  EXPECT_DOUBLE_EQ(half.friction_lo, 0.75);
+  EXPECT_DOUBLE_EQ(half.friction_hi, 1.25);
+  EXPECT_DOUBLE_EQ(half.latency_hi, 0.02);
+  EXPECT_DOUBLE_EQ(half.torque_lo, 0.9);
+  EXPECT_TRUE(half.common);
+  EXPECT_FALSE(r.Narrowed(0).active());
+  EXPECT_EQ(r.Narrowed(1).friction_lo, 0.5);
+  EXPECT_EQ(r.Narrowed(7).friction_hi, 1.5);  // clamped to the full ranges
+}
+
 }  // namespace
 }  // namespace evogait

@@ -61,6 +61,12 @@ class Evaluator {
   // check answers true, whatever the episodes' length.
   void set_interrupt(const std::function<bool()>& interrupt);
 
+  // A curriculum's stage (Fitness::curriculum()): the randomized ranges narrowed to `width`
+  // (0..1) for the evaluations that follow; 1 (the full ranges) until set. Throws
+  // std::invalid_argument outside [0, 1].
+  void set_width(double width);
+  double width() const { return width_; }
+
   int workers() const { return workers_; }
   int64_t episodes_run() const { return episodes_run_.load(); }
   const Task& task() const { return task_; }
@@ -71,10 +77,12 @@ class Evaluator {
   std::vector<Metrics> Episodes(Episode& episode, const Genome& genome, int64_t generation,
                                 int64_t index, int begin, int end) const;
   Evaluation Scored(std::vector<Metrics> runs) const;
+  int EpisodeCount() const;  // of one evaluation now
 
   Task task_;
   int workers_;
   uint64_t seed_;
+  double width_ = 1;
   std::atomic<int64_t> episodes_run_{0};
   std::unique_ptr<Pool> pool_;
 };

@@ -52,10 +52,13 @@ struct LearnLoopState {
   int64_t evaluations = 0, episodes = 0, unstable = 0;
   double wall_s = 0;    // accumulated over every process that worked on the run
   nlohmann::json live;  // a live run's LiveSession::State(): the simulation and its counters
+  // A curriculum (Fitness::curriculum()): the best median fitness of a generation so far.
+  double curriculum_median = 0;
 };
 // The checkpoint's "loop": the keys are the member names; missing keys read as their defaults.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(LearnLoopState, have_best, best_genome, best,
-                                                evaluations, episodes, unstable, wall_s, live)
+                                                evaluations, episodes, unstable, wall_s, live,
+                                                curriculum_median)
 
 // Everything worth recording about one generation, handed to LearnHooks::record after the
 // optimizer has been told and before the loop goes on.

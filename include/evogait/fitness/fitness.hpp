@@ -56,6 +56,14 @@ struct Race {
   double top = 0.5;  // the share decided exactly (CMA-ES's default mu is half of lambda)
 };
 
+// A curriculum on the randomized ranges (fitness robust's curriculum): the learning loop
+// starts on nominal physics and widens the ranges as the population's median fitness rises,
+// to their full width once the best median so far reaches `full_at` (the width is that
+// median's share of it). Nominal physics takes one episode, the same M would all be.
+struct Curriculum {
+  double full_at = 0;  // 0: no curriculum
+};
+
 // A fitness function over the metrics of a candidate's episodes; always maximized. An
 // unstable episode scores kUnstableFitness whatever the function.
 class Fitness {
@@ -68,6 +76,7 @@ class Fitness {
   const Randomization& randomization() const { return randomization_; }
   const Realism& realism() const { return realism_; }
   const Race& race() const { return race_; }
+  const Curriculum& curriculum() const { return curriculum_; }
 
   // Scores one candidate from its episodes (episodes().size() of them; under a race as few as
   // one).
@@ -81,6 +90,7 @@ class Fitness {
  protected:
   Fitness(std::string name, int episodes, Realism realism, Randomization randomization);
   void set_race(const Race& race) { race_ = race; }
+  void set_curriculum(const Curriculum& c) { curriculum_ = c; }
 
  private:
   // The fitness of one episode before the realism factor.
@@ -94,6 +104,7 @@ class Fitness {
   Realism realism_;
   Randomization randomization_;
   Race race_;
+  Curriculum curriculum_;
 };
 
 // Fitness functions by name:
@@ -101,7 +112,9 @@ class Fitness {
 //                       ground contact, theta = sqrt(var roll + var pitch + var yaw)
 //   robust              seed 002 Algorithm 1: M episodes under randomized physics, delta
 //                       clamped at delta_max, the worst of the M (or a lower quantile, or
-//                       mean - k sd); race=K races the generation's episodes (Race)
+//                       mean - k sd); race=K races the generation's episodes (Race);
+//                       curriculum=F widens the ranges from nominal as learning goes
+//                       (Curriculum)
 //   tracking            seed 001 eq. (5): 1 / (1 + F), F the mean squared error of the torso
 //                       against a reference moving straight ahead at a set speed and height
 //   speed               mean forward speed of the torso, m/s

@@ -18,6 +18,9 @@ struct Randomization {
   bool common = false;
   bool active() const;
   bool SagsTorque() const { return torque_lo != 1 || torque_hi != 1; }
+  // The ranges a share `width` (0..1) of their width away from the nominal world: multipliers
+  // towards 1, latency towards 0 (a curriculum's stage; 0 is nominal physics, 1 these ranges).
+  Randomization Narrowed(double width) const;
 };
 
 }  // namespace evogait
