@@ -115,6 +115,10 @@ struct CmaEvolutionStrategy::Impl {
   std::unique_ptr<cma::Covariance> cov;
   std::vector<Genome> samples;  // the last Ask()'s samples before projection
   bool with_initial = false;    // the last Ask() put the initial mean first (eval_initial)
+  // Uncertainty handling (Hansen et al. 2009): the last Ask()'s reevaluations (copies of its
+  // first samples, at its end) and the cumulated rank-change measure s-bar.
+  int64_t reevaluations = 0;
+  double noise_s = 0;
   int64_t run_generation = 0, run_evaluations = 0;
 
   // Histories of the stop criteria, for the current run.
@@ -282,12 +286,57 @@ std::vector<Genome> CmaEvolutionStrategy::DoAsk() {
     g = space().Project(sample);  // seed 002, 3.2
     s.samples.push_back(std::move(sample));
   }
+  // Hansen et al. 2009: lambda_reev = floor(r lambda), one more with the fractional part's
+  // probability; the first samples are as random as any.
+  s.reevaluations = 0;
+  if (settings_.noise_handling) {
+    const double want = settings_.reevaluate * static_cast<double>(s.lambda);
+    s.reevaluations = static_cast<int64_t>(std::floor(want));
+    if (rng().Uniform() < want - std::floor(want)) ++s.reevaluations;
+    s.reevaluations = std::min(s.reevaluations, s.lambda);
+    for (int64_t k = 0; k < s.reevaluations; ++k) out.push_back(out[k]);
+  }
   if (s.with_initial) {
     const Genome m(s.mean.data(), s.mean.data() + s.n);
     out.insert(out.begin(), space().Project(m));
   }
   return out;
 }
+
+namespace {
+
+// Hansen et al. 2009, eqs. (2)-(4): the rank-change measure s of one generation from the
+// lambda values and the reevaluations of its first ones (maximized: rank 1 is the best). Each
+// reevaluated candidate's rank change |Delta_i| against its partner, corrected by the change
+// chance alone would give (the theta/2 percentile of the distances to every other rank).
+double RankChange(const std::vector<double>& first, const std::vector<double>& again,
+                  double theta) {
+  const size_t lambda = first.size(), reev = again.size(), all = lambda + reev;
+  std::vector<double> values(first);
+  values.insert(values.end(), again.begin(), again.end());
+  std::vector<size_t> order(all);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return values[a] > values[b]; });
+  std::vector<double> rank(all);
+  for (size_t k = 0; k < all; ++k) rank[order[k]] = static_cast<double>(k + 1);
+  // Delta_lim(R): the theta/2 quantile of |j - R|, j = 1 .. all - 1 (the partner left out).
+  auto limit = [&](double r) {
+    std::vector<double> d;
+    for (size_t j = 1; j < all; ++j) d.push_back(std::abs(static_cast<double>(j) - r));
+    return Quantile(d, theta / 2);
+  };
+  double sum = 0;
+  for (size_t i = 0; i < reev; ++i) {
+    const double a = rank[i], b = rank[lambda + i];
+    const double sign = a > b ? 1.0 : a < b ? -1.0 : 0.0;
+    const double delta = a - b - sign;  // eq. (2)
+    sum += 2 * std::abs(delta) - limit(a - (a > b ? 1 : 0)) - limit(b - (b > a ? 1 : 0));
+  }
+  return reev > 0 ? sum / static_cast<double>(reev) : 0.0;
+}
+
+}  // namespace
 
 void CmaEvolutionStrategy::DoTell(const std::vector<Genome>& all_genomes,
                                   const std::vector<double>& all_fitness, const GeneScores&) {
@@ -296,8 +345,20 @@ void CmaEvolutionStrategy::DoTell(const std::vector<Genome>& all_genomes,
   // reported (the base class keeps the best) but left out of the update, as in pycma.
   const size_t skip = s.with_initial ? 1 : 0;
   s.with_initial = false;
-  const std::vector<Genome> genomes(all_genomes.begin() + skip, all_genomes.end());
-  const std::vector<double> fitness(all_fitness.begin() + skip, all_fitness.end());
+  const size_t reev = static_cast<size_t>(s.reevaluations);
+  s.reevaluations = 0;
+  const std::vector<Genome> genomes(all_genomes.begin() + skip, all_genomes.end() - reev);
+  std::vector<double> fitness(all_fitness.begin() + skip, all_fitness.end() - reev);
+  bool noisy = false;
+  if (settings_.noise_handling) {
+    const std::vector<double> again(all_fitness.end() - reev, all_fitness.end());
+    // eq. (5): s-bar <- (1 - c_s) s-bar + c_s s; the update ranks the reevaluated candidates
+    // by the mean of their two values.
+    s.noise_s = (1 - settings_.noise_cum) * s.noise_s +
+                settings_.noise_cum * RankChange(fitness, again, settings_.noise_theta);
+    for (size_t i = 0; i < reev; ++i) fitness[i] = 0.5 * (fitness[i] + again[i]);
+    noisy = s.noise_s > 0;
+  }
   const int n = s.n;
   const cma::Params& p = s.p;
   const int64_t lambda = static_cast<int64_t>(genomes.size());
@@ -353,6 +414,9 @@ void CmaEvolutionStrategy::DoTell(const std::vector<Genome>& all_genomes,
       wo[k] = q > 0 ? p.w[k] * n / q : 0.0;
     }
   }
+  // Hansen et al. 2009, Section IV: while noise dominates the ranking, sigma grows by alpha =
+  // 1 + 2 / (n + 10), so that the steps outgrow the noise.
+  if (noisy) s.sigma *= 1 + 2.0 / (n + 10);
   ++s.run_generation;
   s.run_evaluations += lambda;
   s.cov->Update(p, s.pc, yc, wo, hs ? 0.0 : p.cc * (2 - p.cc), s.run_evaluations);
@@ -441,6 +505,7 @@ Stats CmaEvolutionStrategy::DoStats() const {
                {"condition", s.cov->Condition()},
                {"axis_ratio", std::sqrt(s.cov->Condition())},
                {"restarts", static_cast<double>(s.restarts)}};
+  if (settings_.noise_handling) out["noise_s"] = s.noise_s;
   // pycma's plot(): the principal axis lengths sqrt(eig(C)) largest first, and the standard
   // deviation sigma * sqrt(C_jj) of every coordinate in the space's units.
   const int n = static_cast<int>(space().dim());
@@ -482,6 +547,10 @@ nlohmann::json CmaEvolutionStrategy::DoState() const {
                       {"run_max_iter", s.run_max_iter},
                       {"samples", s.samples},
                       {"with_initial", s.with_initial}};
+  if (settings_.noise_handling) {
+    j["reevaluations"] = s.reevaluations;
+    j["noise_s"] = s.noise_s;
+  }
   s.cov->ToJson(j);
   return j;
 }
@@ -521,6 +590,12 @@ void CmaEvolutionStrategy::DoRestore(const nlohmann::json& j) {
     s.samples = j.at("samples").get<std::vector<Genome>>();
     // Absent in states recorded before eval_initial existed.
     s.with_initial = j.value("with_initial", false);
+    s.reevaluations = j.value("reevaluations", int64_t{0});
+    s.noise_s = j.value("noise_s", 0.0);
+    if (s.reevaluations < 0 || s.reevaluations > s.lambda) {
+      throw std::invalid_argument(fmt::format("{}: state has {} reevaluations for lambda {}",
+                                              name(), s.reevaluations, s.lambda));
+    }
     for (const Genome& g : s.samples) {
       if (static_cast<int>(g.size()) != n) {
         throw std::invalid_argument(

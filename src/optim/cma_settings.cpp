@@ -67,29 +67,47 @@ CmaesSettings CmaesSettings::FromJson(const SearchSpace& space, const nlohmann::
   if (!std::isfinite(s.ipop_factor)) {
     r.Fail("ipop_factor", fmt::format("must be finite, got {}", s.ipop_factor));
   }
+  s.noise_handling = r.Bool("noise_handling", false);
+  s.reevaluate = r.RealIn("reevaluate", 0.3, 0, 1);
+  s.noise_theta = r.RealIn("noise_theta", 0.5, 0, 1);
+  s.noise_cum = r.RealIn("noise_cum", 0.3, 0, 1);
+  if (s.noise_handling && !(s.reevaluate * static_cast<double>(s.lambda) >= 0.5)) {
+    r.Fail("reevaluate", fmt::format("must reevaluate at least one candidate in two generations "
+                                     "(lambda {} x {} < 0.5)",
+                                     s.lambda, s.reevaluate));
+  }
   r.Done();
   return s;
 }
 
 nlohmann::json CmaesSettings::ToJson() const {
-  return {{"lambda", lambda},
-          {"mu", mu},
-          {"sigma0", sigma0},
-          {"mean", mean},
-          {"stds", stds},
-          {"eval_initial", eval_initial},
-          {"max_iter", max_iter},
-          {"tol_x", tol_x},
-          {"tol_fun", tol_fun},
-          {"condition_cov", condition_cov},
-          {"stagnation", stagnation},
-          {"equal_fun_vals", equal_fun_vals},
-          {"bounds", bounds},
-          {"max_resampling", max_resampling},
-          {"good_enough", good_enough ? nlohmann::json(*good_enough) : nlohmann::json(nullptr)},
-          {"restarts", restarts},
-          {"max_restarts", max_restarts},
-          {"ipop_factor", ipop_factor}};
+  nlohmann::json j = {
+      {"lambda", lambda},
+      {"mu", mu},
+      {"sigma0", sigma0},
+      {"mean", mean},
+      {"stds", stds},
+      {"eval_initial", eval_initial},
+      {"max_iter", max_iter},
+      {"tol_x", tol_x},
+      {"tol_fun", tol_fun},
+      {"condition_cov", condition_cov},
+      {"stagnation", stagnation},
+      {"equal_fun_vals", equal_fun_vals},
+      {"bounds", bounds},
+      {"max_resampling", max_resampling},
+      {"good_enough", good_enough ? nlohmann::json(*good_enough) : nlohmann::json(nullptr)},
+      {"restarts", restarts},
+      {"max_restarts", max_restarts},
+      {"ipop_factor", ipop_factor}};
+  // Written only when on, so that the settings of runs without it stay as they were.
+  if (noise_handling) {
+    j["noise_handling"] = true;
+    j["reevaluate"] = reevaluate;
+    j["noise_theta"] = noise_theta;
+    j["noise_cum"] = noise_cum;
+  }
+  return j;
 }
 
 namespace cma {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "evogait/core/rng.hpp"
 #include "evogait/optim/registry.hpp"
 #include "functions.hpp"
 
@@ -361,6 +362,40 @@ TEST(CmaesTest, RestoreContinuesBitForBitAcrossLazyEigendecomposition) {
   // generation 3 holds B and D older than C.
   const SearchSpace space = SearchSpace::Box(100, -5, 5);
   ExpectRestoreEquivalent(space, {{"sigma0", 2.0}}, Minimize("ellipsoid", 100), 3, 3);
+}
+
+// UH-CMA-ES (Hansen et al. 2009): a share of each generation is asked again at the end; with
+// noise that swamps the differences between candidates the rank-change measure turns positive
+// and sigma grows, without noise it stays negative; the state restores bit for bit.
+TEST(CmaesTest, NoiseHandlingReevaluatesAndRaisesSigmaUnderNoise) {
+  const SearchSpace space = SearchSpace::Box(5, -5, 5);
+  const nlohmann::json uh = {{"sigma0", 0.5}, {"noise_handling", true}, {"reevaluate", 0.5}};
+  auto opt = Make(space, uh);
+  EXPECT_EQ(opt->settings()["reevaluate"], 0.5);
+  EXPECT_FALSE(Make(space, {{"sigma0", 0.5}})->settings().contains("noise_handling"));
+  const std::vector<Genome> asked = opt->Ask();
+  const size_t lambda = static_cast<size_t>(opt->stats()["lambda"]);
+  ASSERT_GT(asked.size(), lambda);
+  for (size_t k = lambda; k < asked.size(); ++k) EXPECT_EQ(asked[k], asked[k - lambda]);
+
+  Rng noise(11);
+  const Fitness noisy = [&](const Genome& x, int64_t) {
+    double f = 0;
+    for (double v : x) f += v * v;
+    return -1e-6 * f + noise.Normal();  // the noise swamps the sphere
+  };
+  auto a = Make(space, uh), plain = Make(space, {{"sigma0", 0.5}});
+  for (int g = 0; g < 30; ++g) {
+    Step(*a, noisy);
+    Step(*plain, noisy);
+  }
+  EXPECT_GT(a->stats()["noise_s"], 0);
+  EXPECT_GT(a->stats()["sigma"], 2 * plain->stats()["sigma"]);
+
+  auto clean = Make(space, uh);
+  for (int g = 0; g < 30; ++g) Step(*clean, Minimize("sphere", 5));
+  EXPECT_LT(clean->stats()["noise_s"], 0);
+  ExpectRestoreEquivalent(space, uh, Minimize("rosenbrock", 5), 3, 4);
 }
 
 TEST(CmaesTest, RestoreContinuesBitForBitWithResampling) {

@@ -40,6 +40,15 @@ struct CmaesSettings {
   std::string restarts = "none";      // none | ipop | bipop
   int64_t max_restarts = 9;
   double ipop_factor = 2.0;
+  // Uncertainty handling (UH-CMA-ES, Hansen et al. 2009): each generation reevaluates a share
+  // `reevaluate` of its candidates (each copy meets its own noise: another slot), measures how
+  // much the reevaluations change the ranking, and raises sigma while that change exceeds what
+  // chance ranks would give (noise dominates the selection). The reevaluated candidates enter
+  // the update with the mean of their two values; reevaluations count in the budget.
+  bool noise_handling = false;
+  double reevaluate = 0.3;   // r_lambda: reevaluations per generation, lambda * r on average
+  double noise_theta = 0.5;  // theta: the rank-change limit's percentile, theta / 2
+  double noise_cum = 0.3;    // c_s: cumulation of the measure
 
   // Throws std::invalid_argument with "<optimizer>: setting '<key>' ..." for a bad or unknown
   // key.
