@@ -56,6 +56,16 @@ function panelsOf(stats) {
       names: { rejected_total: 'trials saved (total)', rejected: 'rejected this generation',
         forced: 'forced', safe_replaced: 'clamped to the safe region' } });
   }
+  // Robustness at a lower price: a curriculum's width of the randomized ranges, and UH-CMA-ES's
+  // rank-change measure (above 0: noise dominates the ranking, sigma is raised).
+  if (has('curriculum_width')) {
+    out.push({ id: 'curriculum', title: 'curriculum: width of the randomized ranges',
+      yLabel: 'share of the full ranges', keys: ['curriculum_width'] });
+  }
+  if (has('noise_s')) {
+    out.push({ id: 'noise', title: 'uncertainty handling: rank-change measure s̄ (> 0: noise)',
+      yLabel: 's̄', keys: ['noise_s'] });
+  }
   const segments = byPrefix(stats, 'segment_best_');
   if (segments.length) {
     out.push({ id: 'segments', title: 'best score of each segment (μsGA archive)',
