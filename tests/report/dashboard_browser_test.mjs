@@ -65,9 +65,14 @@ try {
 
   const sigma = await page.$('.chart-box[data-chart="sigma-0"] path.curve');
   check(sigma !== null, 'the CMA-ES sigma panel is drawn');
-  const sigmaPoints = await page.$eval('.chart-box[data-chart="sigma-0"] path.curve',
-    (p) => (p.getAttribute('d').match(/[ML]/g) || []).length);
-  check(sigmaPoints === after, `the sigma panel grows with the curve (${sigmaPoints} points)`);
+  // Both read at once: another generation may arrive between two reads.
+  const both = await page.evaluate(() => {
+    const n = (sel) => (document.querySelector(sel).getAttribute('d').match(/[ML]/g) || []).length;
+    return { sigma: n('.chart-box[data-chart="sigma-0"] path.curve'),
+      best: n('path.curve[data-source="runs/0/log/best"]') };
+  });
+  check(both.sigma === both.best && both.sigma >= after,
+    `the sigma panel grows with the curve (${both.sigma} points, the curve ${both.best})`);
 
   // Hover and zoom on the learning curve.
   const box = '.chart-box[data-chart="learning-0"]';
