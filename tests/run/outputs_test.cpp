@@ -63,7 +63,7 @@ TEST(OutputsTest, RunJsonRoundTripsTheRecord) {
   const RunRecord r = LearnRecorded(run, none);
   const nlohmann::json j = nlohmann::json::parse(RunJson(r, "out").dump());
   EXPECT_EQ(j["format"], "evogait-run");
-  EXPECT_EQ(j["name"], r.name);  // the run's own name; "out" only for a record without one
+  EXPECT_EQ(j["name"], r.name);        // the run's own name; "out" only for a record without one
   EXPECT_TRUE(j["run_id"].is_null());  // not recorded in a database
   const RunRecord back = RunFromJson(j, "run.json");
   EXPECT_EQ(back.name, r.name);
