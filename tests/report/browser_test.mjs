@@ -4,13 +4,10 @@
 //   node tests/report/browser_test.mjs REPORT.html SCREENSHOT.png [--no-individual]
 // With --no-individual: a report of a run stopped before its first generation, which says so
 // instead of a replay.
-import { createRequire } from 'node:module';
-import { dirname, resolve } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { resolve } from 'node:path';
+import { pathToFileURL } from 'node:url';
 
-const here = dirname(fileURLToPath(import.meta.url));
-const require = createRequire(resolve(here, '../../web/package.json'));
-const { chromium } = require('playwright-core');
+import { checker, launch, watch } from './chromium.mjs';
 
 const [report, screenshot, mode] = process.argv.slice(2);
 const noIndividual = mode === '--no-individual';
@@ -18,26 +15,12 @@ if (!report || !screenshot) {
   console.error('usage: browser_test.mjs REPORT.html SCREENSHOT.png');
   process.exit(2);
 }
-let failed = 0, passed = 0;
-const check = (ok, what) => {
-  if (ok) { passed++; console.log(`ok   ${what}`); } else { failed++; console.log(`FAIL ${what}`); }
-};
+const check = checker();
 
-// The flags of PLATFORM.md (playwright gives the browser a fresh profile of its own): three.js
-// WebGL renders through SwiftShader with these.
-const browser = await chromium.launch({
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launch();  // a fresh profile of its own
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
-  const errors = [];
-  const requests = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-  page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('request', (r) => { if (!r.url().startsWith('file:') && !r.url().startsWith('data:')) requests.push(r.url()); });
+  const { errors, requests } = watch(page, (u) => /^(file|data):/.test(u));
 
   const t0 = Date.now();
   await page.goto(pathToFileURL(resolve(report)).href, { waitUntil: 'load' });
@@ -191,5 +174,4 @@ try {
 } finally {
   await browser.close();
 }
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed ? 1 : 0);
+check.finish();

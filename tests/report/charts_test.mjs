@@ -4,21 +4,17 @@
 // downloads; every curve keeps all its points; no console errors, no network requests.
 //   node tests/report/charts_test.mjs [SCREENSHOT.png]   (also writes SCREENSHOT-export.png)
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
+import { checker, launch, watch, webRequire } from './chromium.mjs';
+
 const here = dirname(fileURLToPath(import.meta.url));
-const require = createRequire(resolve(here, '../../web/package.json'));
-const { chromium } = require('playwright-core');
-const esbuild = require('esbuild');
+const esbuild = webRequire('esbuild');
 const screenshot = process.argv[2];
 
-let failed = 0, passed = 0;
-const check = (ok, what) => {
-  if (ok) { passed++; console.log(`ok   ${what}`); } else { failed++; console.log(`FAIL ${what}`); }
-};
+const check = checker();
 // How the tooltip writes a value.
 const fmt = (v) => String(Number(v.toPrecision(6)));
 
@@ -50,12 +46,7 @@ window.testData = { A };
 `;
 
 const dir = mkdtempSync(join(tmpdir(), 'charts-test-'));
-const browser = await chromium.launch({
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launch();
 try {
   const js = (await esbuild.build({
     stdin: { contents: entry, resolveDir: resolve(here, '../../web/src'), loader: 'js' },
@@ -67,10 +58,7 @@ try {
 
   const page = await browser.newPage({ viewport: { width: 1280, height: 1000 },
     acceptDownloads: true });
-  const errors = [], requests = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-  page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('request', (r) => { if (!/^(file|data|blob):/.test(r.url())) requests.push(r.url()); });
+  const { errors, requests } = watch(page, (u) => /^(file|data|blob):/.test(u));
   await page.goto(pathToFileURL(html).href, { waitUntil: 'load' });
 
   // Every curve: one M/L per data point, all numbers finite (what browser_test.mjs relies on).
@@ -221,5 +209,4 @@ try {
   await browser.close();
   rmSync(dir, { recursive: true, force: true });
 }
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed ? 1 : 0);
+check.finish();

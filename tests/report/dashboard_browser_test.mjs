@@ -3,36 +3,19 @@
 // as generations arrive (server-sent events), the sigma panel of CMA-ES is there, a hover shows
 // a value and a drag zooms; nothing is fetched from anywhere but the dashboard.
 //   node tests/report/dashboard_browser_test.mjs URL SCREENSHOT.png
-import { createRequire } from 'node:module';
-import { dirname, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
-
-const here = dirname(fileURLToPath(import.meta.url));
-const require = createRequire(resolve(here, '../../web/package.json'));
-const { chromium } = require('playwright-core');
+import { checker, launch, watch } from './chromium.mjs';
 
 const [url, screenshot] = process.argv.slice(2);
 if (!url || !screenshot) {
   console.error('usage: dashboard_browser_test.mjs URL SCREENSHOT.png');
   process.exit(2);
 }
-let failed = 0, passed = 0;
-const check = (ok, what) => {
-  if (ok) { passed++; console.log(`ok   ${what}`); } else { failed++; console.log(`FAIL ${what}`); }
-};
+const check = checker();
 
-const browser = await chromium.launch({
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launch();
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
-  const errors = [], foreign = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-  page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('request', (r) => { if (!r.url().startsWith(url) && !r.url().startsWith('data:')) foreign.push(r.url()); });
+  const { errors, requests: foreign } = watch(page, (u) => u.startsWith(url) || u.startsWith('data:'));
 
   await page.goto(url, { waitUntil: 'load' });
   await page.waitForFunction(() => window.evogaitReady === true, null, { timeout: 30000 });
@@ -97,5 +80,4 @@ try {
 } finally {
   await browser.close();
 }
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed ? 1 : 0);
+check.finish();

@@ -7,15 +7,14 @@
 // Unless --no-fallen-check, a synthetic series.fallen (0 for the first half of the frames, 1
 // after) is put into the copy's data so the state can be checked.
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
+import { checker, launch, watch, webRequire } from './chromium.mjs';
+
 const here = dirname(fileURLToPath(import.meta.url));
-const require = createRequire(resolve(here, '../../web/package.json'));
-const { chromium } = require('playwright-core');
-const esbuild = require('esbuild');
+const esbuild = webRequire('esbuild');
 
 const args = process.argv.slice(2);
 const noFallen = args.includes('--no-fallen-check');
@@ -24,10 +23,7 @@ if (!report) {
   console.error('usage: replay_test.mjs REPORT.html [SCREENSHOT.png] [--no-fallen-check]');
   process.exit(2);
 }
-let failed = 0, passed = 0;
-const check = (ok, what) => {
-  if (ok) { passed++; console.log(`ok   ${what}`); } else { failed++; console.log(`FAIL ${what}`); }
-};
+const check = checker();
 
 // The viewer, built as web/build.mjs builds it.
 const built = await esbuild.build({
@@ -142,19 +138,10 @@ const checkShadow = (sh, what) => {
     `centred ${dist.toFixed(0)} px from the torso on screen (${sh.casters} casters)`);
 };
 
-const browser = await chromium.launch({
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-});
+const browser = await launch();
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
-  const errors = [];
-  const requests = [];
-  page.on('console', (msg) => { if (msg.type() === 'error') errors.push(msg.text()); });
-  page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('request', (r) => { if (!r.url().startsWith('file:') && !r.url().startsWith('data:')) requests.push(r.url()); });
+  const { errors, requests } = watch(page, (u) => /^(file|data):/.test(u));
 
   const t0 = Date.now();
   await page.goto(pathToFileURL(page0).href, { waitUntil: 'load' });
@@ -267,5 +254,4 @@ try {
   await browser.close();
   rmSync(dir, { recursive: true, force: true });
 }
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed ? 1 : 0);
+check.finish();
