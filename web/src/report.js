@@ -247,15 +247,18 @@ export function renderReport(app, data, { header = true, bestNote = null } = {})
   show(0);
   if (select) select.addEventListener('change', () => show(Number(select.value)));
 
+  const redrawSummary = (index) => {
+    const next = runSummary(data.runs[index]);
+    summaries[index].replaceWith(next);
+    summaries[index] = next;
+  };
   return {
     update(index, row, log) {
       const run = data.runs[index];
       if (log && log.generation.length) appendLog(run.log, log);
       if (row) {
         Object.assign(run.summary, row);
-        const next = runSummary(run);
-        summaries[index].replaceWith(next);
-        summaries[index] = next;
+        redrawSummary(index);
       }
       learning.update();
       for (const p of panels) p.update();
@@ -263,9 +266,7 @@ export function renderReport(app, data, { header = true, bestNote = null } = {})
     // Replaces run index with a newer copy of it (a better individual to replay).
     replaceRun(index, run) {
       data.runs[index] = run;
-      const next = runSummary(run);
-      summaries[index].replaceWith(next);
-      summaries[index] = next;
+      redrawSummary(index);
       drawAll();
       if (!select || Number(select.value) === index) show(index);
     },
