@@ -96,7 +96,8 @@ LearnResult Learn(const LearnSetup& setup, const LearnHooks& hooks) {
   }
   auto width = [&] { return std::clamp(loop.curriculum_median / full_at, 0.0, 1.0); };
   while (stop.empty()) {
-    if (full_at > 0) evaluator->set_width(width());
+    const double width_used = full_at > 0 ? width() : 1.0;
+    if (full_at > 0) evaluator->set_width(width_used);
     const std::vector<Genome> asked = optimizer->Ask();
     std::vector<Genome> genomes;
     genomes.reserve(asked.size());
@@ -122,7 +123,6 @@ LearnResult Learn(const LearnSetup& setup, const LearnHooks& hooks) {
         loop.best_genome = genomes[i];
       }
     }
-    const double width_used = full_at > 0 ? width() : 1.0;
     if (full_at > 0) loop.curriculum_median = std::max(loop.curriculum_median, Median(fitness));
     optimizer->Tell(asked, fitness);
     loop.evaluations = optimizer->evaluations();

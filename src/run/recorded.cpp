@@ -12,6 +12,14 @@
 #include "evogait/run/outputs.hpp"
 
 namespace evogait {
+namespace {
+
+// How a report names a run recorded in a database: "name #id".
+std::string NameWithId(const std::string& name, int64_t id) {
+  return fmt::format("{} #{}", name.empty() ? "run" : name, id);
+}
+
+}  // namespace
 
 RecordedRun LoadRecordedRun(const RunStore& store, int64_t run_id, int64_t rank) {
   RecordedRun run;
@@ -20,7 +28,7 @@ RecordedRun LoadRecordedRun(const RunStore& store, int64_t run_id, int64_t rank)
   // A run stopped inside its first generation has no best yet: as far as it got is its record.
   if (r.generations > 0 || rank != 1) r.best = store.IndividualByRank(run_id, rank);
   r.log = store.Generations(run_id);
-  run.label = fmt::format("{} #{}", r.name.empty() ? "run" : r.name, run_id);
+  run.label = NameWithId(r.name, run_id);
   if (rank != 1) run.label += fmt::format(" rank {}", rank);
   if (!r.summary.is_object()) {
     // Killed or still running: what its counters say so far, RunSummary()'s keys.
@@ -81,7 +89,7 @@ RecordedRun LoadRecordedRun(const std::string& dir) {
       j.value("run_id", nlohmann::json()).is_number_integer() ? j.at("run_id").get<int64_t>() : 0;
   if (run_id > 0) {
     run.record.id = run_id;
-    run.label = fmt::format("{} #{}", run.record.name.empty() ? "run" : run.record.name, run_id);
+    run.label = NameWithId(run.record.name, run_id);
   } else if (run.record.name.empty() || run.record.name == folder_name) {
     run.label = folder;  // run.json of earlier versions: "name" held the folder's name
   } else {

@@ -199,7 +199,7 @@ void MetricsAccumulator::AddSample(const mjModel* m, const mjData* d, const Sens
   if (down) {
     if (fall_onset_ < 0) fall_onset_ = t;
     down_ = t - fall_onset_ >= fall.min_duration - 1e-9;
-    if (!fell_ && t - fall_onset_ >= fall.min_duration - 1e-9) {
+    if (!fell_ && down_) {
       fell_ = true;
       time_to_fall_ = fall_onset_;
       // The direction as the accelerometer says it (seed 001 3.2); a fall by height alone with
