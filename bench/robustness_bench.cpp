@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "evogait/core/rng.hpp"
@@ -79,27 +80,62 @@ struct Learned {
   int64_t evaluations = 0, episodes = 0;
 };
 
-Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed, bool robust,
-                 std::ostream* progress) {
+// A method's settings: "none" is Algorithm 1 as it is, anything else key=value words.
+std::vector<std::string> MethodSets(const std::string& method) {
+  std::vector<std::string> sets;
+  std::istringstream words(method);
+  for (std::string w; words >> w;) sets.push_back(w);
+  if (sets.size() == 1 && sets[0] == "none") return {};
+  if (sets.empty()) {
+    throw std::invalid_argument(
+        "--method must be key=value settings separated by spaces, or none, got an empty one");
+  }
+  for (const std::string& w : sets) {
+    if (w.find('=') == std::string::npos) {
+      throw std::invalid_argument(fmt::format(
+          "--method must be key=value settings separated by spaces, or none, got '{}'", method));
+    }
+  }
+  return sets;
+}
+
+std::string MethodLabel(const std::vector<std::string>& robust_sets,
+                        const std::vector<std::string>& method_sets) {
+  std::vector<std::string> all = robust_sets;
+  all.insert(all.end(), method_sets.begin(), method_sets.end());
+  return all.empty() ? std::string("robust (worst of M, seed 002 Algorithm 1)")
+                     : fmt::format("robust ({})", fmt::join(all, ", "));
+}
+
+// The learn run of one seed: nominal (method == nullptr) or robust with the method's settings.
+LearnConfig ConfigOf(const RobustnessBenchOptions& o, uint64_t seed,
+                     const std::vector<std::string>* method) {
   LearnConfig c;
   c.robot = o.robot;
   c.budget = o.budget;
   c.seed = seed;
   c.workers = o.workers;
   for (const std::string& s : o.sets) c.Set(s);
-  if (robust) {
+  if (method) {
     c.fitness = "robust";
     c.Set(fmt::format("fitness.friction=[{},{}]", o.friction[0], o.friction[1]));
     c.Set(fmt::format("fitness.mass=[{},{}]", o.mass[0], o.mass[1]));
     c.Set(fmt::format("fitness.gain=[{},{}]", o.gain[0], o.gain[1]));
     c.Set(fmt::format("fitness.latency=[{},{}]", o.latency, o.latency));
     for (const std::string& s : o.robust_sets) c.Set(s);
+    for (const std::string& s : *method) c.Set(s);
   }
-  Learned out{Resolve(c), {}, 0, 0, 0};
+  return c;
+}
+
+Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed,
+                 const std::vector<std::string>* method, std::ostream* progress) {
+  Learned out{Resolve(ConfigOf(o, seed, method)), {}, 0, 0, 0};
   if (progress) {
-    *progress << fmt::format("bench robustness: seed {}: learning {} ({}, {}, {} evaluations)\n",
-                             seed, out.run.robot().name(), out.run.gait(), out.run.fitness(),
-                             o.budget);
+    *progress << fmt::format(
+        "bench robustness: seed {}: learning {} ({}, {}{}, {} evaluations)\n", seed,
+        out.run.robot().name(), out.run.gait(), out.run.fitness(),
+        method && !method->empty() ? fmt::format(" {}", fmt::join(*method, " ")) : "", o.budget);
   }
   const auto t0 = std::chrono::steady_clock::now();
   const LearnResult r = Learn(out.run.setup);
@@ -108,6 +144,50 @@ Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed, bool robust,
   out.evaluations = r.evaluations;
   out.episodes = r.episodes;
   return out;
+}
+
+// Over several seeds: medians of the speeds, falls summed.
+Scored Combine(const std::vector<Scored>& v) {
+  Scored c;
+  std::vector<double> n, m, w;
+  for (const Scored& s : v) {
+    n.push_back(s.nominal);
+    m.push_back(s.median);
+    w.push_back(s.worst);
+    c.falls += s.falls;
+    c.nominal_fell = c.nominal_fell || s.nominal_fell;
+  }
+  c.nominal = Median(n);
+  c.median = Median(m);
+  c.worst = Median(w);
+  return c;
+}
+
+double Ratio(double a, double b) { return b != 0 ? a / b : 0.0; }
+
+// A method's runs over the seeds: what it cost and how its gaits scored.
+struct MethodRuns {
+  std::string label;
+  std::vector<Scored> scored;
+  double wall_s = 0;
+  int64_t evaluations = 0, episodes = 0;
+};
+
+nlohmann::json MethodJson(const MethodRuns& m, const Scored* nominal) {
+  nlohmann::json j = {{"method", m.label},
+                      {"episodes_per_evaluation",
+                       m.evaluations > 0 ? static_cast<double>(m.episodes) / m.evaluations : 0.0},
+                      {"wall_s", m.wall_s}};
+  if (!m.scored.empty()) {
+    const Scored c = Combine(m.scored);
+    j["scores"] = GaitJson(c);
+    j["retention"] = Ratio(c.worst, c.nominal);
+    if (nominal) j["speed_share"] = Ratio(c.nominal, nominal->nominal);
+    nlohmann::json seeds = nlohmann::json::array();
+    for (const Scored& s : m.scored) seeds.push_back(GaitJson(s));
+    j["per_seed"] = seeds;
+  }
+  return j;
 }
 
 }  // namespace
@@ -129,6 +209,18 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
   if (!(o.latency >= 0 && o.latency <= 1)) {
     throw std::invalid_argument(fmt::format("--latency must be in [0, 1] s, got {}", o.latency));
   }
+  if (recorded && !o.methods.empty()) {
+    throw std::invalid_argument("--method evolves gaits: it does not go with --robust-run");
+  }
+  std::vector<std::vector<std::string>> method_sets;
+  for (const std::string& m : o.methods.empty() ? std::vector<std::string>{"none"} : o.methods) {
+    method_sets.push_back(MethodSets(m));
+  }
+  if (!recorded) {
+    // Every run's settings resolve before the first one learns for minutes.
+    Resolve(ConfigOf(o, 1, nullptr));
+    for (const auto& m : method_sets) Resolve(ConfigOf(o, 1, &m));
+  }
   // The worlds, common to both gaits and every seed.
   std::vector<Randomization> worlds;
   for (int w = 0; w < o.worlds; ++w) {
@@ -141,59 +233,40 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
     worlds.push_back(r);
   }
 
-  std::vector<Scored> nominal, robust;
-  nlohmann::json methods = nlohmann::json::array();
+  MethodRuns nominal{"nominal", {}, 0, 0, 0};
+  std::vector<MethodRuns> methods;
+  for (const auto& m : method_sets) methods.push_back({MethodLabel(o.robust_sets, m), {}, 0, 0, 0});
   std::string robot, gait;
   if (recorded) {
-    nominal.push_back(Score(*recorded->nominal, *recorded->nominal_genome, worlds));
-    robust.push_back(Score(*recorded->robust, *recorded->robust_genome, worlds));
+    nominal.scored.push_back(Score(*recorded->nominal, *recorded->nominal_genome, worlds));
+    methods[0].scored.push_back(Score(*recorded->robust, *recorded->robust_genome, worlds));
     robot = recorded->nominal->robot().name();
     gait = recorded->nominal->gait();
   } else {
-    double wall[2] = {0, 0};
-    int64_t evaluations[2] = {0, 0}, episodes[2] = {0, 0};
     for (int s = 1; s <= o.seeds; ++s) {
-      for (int k = 0; k < 2; ++k) {
-        const Learned l = LearnOne(o, static_cast<uint64_t>(s), k == 1, progress);
-        (k == 0 ? nominal : robust).push_back(Score(l.run, l.genome, worlds));
-        wall[k] += l.wall_s;
-        evaluations[k] += l.evaluations;
-        episodes[k] += l.episodes;
+      for (size_t k = 0; k <= methods.size(); ++k) {
+        MethodRuns& runs = k == 0 ? nominal : methods[k - 1];
+        const Learned l =
+            LearnOne(o, static_cast<uint64_t>(s), k == 0 ? nullptr : &method_sets[k - 1], progress);
+        runs.scored.push_back(Score(l.run, l.genome, worlds));
+        runs.wall_s += l.wall_s;
+        runs.evaluations += l.evaluations;
+        runs.episodes += l.episodes;
         robot = l.run.robot().name();
         gait = l.run.gait();
       }
     }
-    for (int k = 0; k < 2; ++k) {
-      methods.push_back(
-          {{"method", k == 0 ? std::string("nominal")
-                      : o.robust_sets.empty()
-                          ? std::string("robust (worst of M, seed 002 Algorithm 1)")
-                          : fmt::format("robust ({})", fmt::join(o.robust_sets, ", "))},
-           {"episodes_per_evaluation",
-            evaluations[k] > 0 ? static_cast<double>(episodes[k]) / evaluations[k] : 0.0},
-           {"wall_s", wall[k]}});
-    }
   }
-  // Over several seeds: medians of the speeds, falls summed.
-  auto combine = [](const std::vector<Scored>& v) {
-    Scored c;
-    std::vector<double> n, m, w;
-    for (const Scored& s : v) {
-      n.push_back(s.nominal);
-      m.push_back(s.median);
-      w.push_back(s.worst);
-      c.falls += s.falls;
-      c.nominal_fell = c.nominal_fell || s.nominal_fell;
-    }
-    c.nominal = Median(n);
-    c.median = Median(m);
-    c.worst = Median(w);
-    return c;
-  };
-  const Scored a = combine(nominal), b = combine(robust);
+  const Scored a = Combine(nominal.scored), b = Combine(methods[0].scored);
   nlohmann::json per_seed = nlohmann::json::array();
-  for (size_t i = 0; i < nominal.size(); ++i) {
-    per_seed.push_back({{"nominal", GaitJson(nominal[i])}, {"robust", GaitJson(robust[i])}});
+  for (size_t i = 0; i < nominal.scored.size(); ++i) {
+    per_seed.push_back(
+        {{"nominal", GaitJson(nominal.scored[i])}, {"robust", GaitJson(methods[0].scored[i])}});
+  }
+  nlohmann::json rows = nlohmann::json::array();
+  if (!recorded) {
+    rows.push_back(MethodJson(nominal, nullptr));
+    for (const MethodRuns& m : methods) rows.push_back(MethodJson(m, &a));
   }
   return {
       {"robot", robot},
@@ -206,41 +279,52 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
       {"seeds", recorded ? 0 : o.seeds},
       {"nominal", GaitJson(a)},
       {"robust", GaitJson(b)},
-      {"retention", b.nominal != 0 ? b.worst / b.nominal : 0.0},
-      {"nominal_retention", a.nominal != 0 ? a.worst / a.nominal : 0.0},
-      {"speed_share", a.nominal != 0 ? b.nominal / a.nominal : 0.0},
-      {"methods", methods},
+      {"retention", Ratio(b.worst, b.nominal)},
+      {"nominal_retention", Ratio(a.worst, a.nominal)},
+      {"speed_share", Ratio(b.nominal, a.nominal)},
+      {"methods", rows},
       {"per_seed", per_seed}};
 }
 
 void PrintRobustnessBench(const nlohmann::json& r, std::ostream& out) {
   out << fmt::format(
       "{} ({}), {} worlds: friction x[{}, {}], mass x[{}, {}], gain x[{}, {}], "
-      "{} ms latency\n",
+      "{} ms latency{}\n",
       r["robot"].get<std::string>(), r["gait"].get<std::string>(), r["worlds"].get<int>(),
       r["ranges"]["friction"][0].get<double>(), r["ranges"]["friction"][1].get<double>(),
       r["ranges"]["mass"][0].get<double>(), r["ranges"]["mass"][1].get<double>(),
       r["ranges"]["gain"][0].get<double>(), r["ranges"]["gain"][1].get<double>(),
-      1000 * r["ranges"]["latency_s"].get<double>());
-  out << fmt::format("  {:<10} {:>10} {:>12} {:>12} {:>6}\n", "gait", "nominal", "median pert.",
-                     "worst pert.", "falls");
-  for (const char* k : {"nominal", "robust"}) {
-    const nlohmann::json& g = r[k];
-    out << fmt::format("  {:<10} {:>8.3f} m/s {:>8.3f} m/s {:>8.3f} m/s {:>6}\n", k,
+      1000 * r["ranges"]["latency_s"].get<double>(),
+      r["seeds"].get<int>() > 1
+          ? fmt::format("; medians of {} seeds, falls summed", r["seeds"].get<int>())
+          : "");
+  out << fmt::format("  {:>9} {:>8} {:>8} {:>6} {:>9} {:>7} {:>8} {:>8}  {}\n", "nominal", "median",
+                     "worst", "falls", "retention", "share", "ep/eval", "wall", "gait");
+  auto row = [&](const nlohmann::json& g, const std::string& retention, const std::string& share,
+                 const std::string& price, const std::string& label) {
+    out << fmt::format("  {:>9.3f} {:>8.3f} {:>8.3f} {:>6} {:>9} {:>7} {}  {}\n",
                        g["nominal_speed_mps"].get<double>(),
                        g["median_perturbed_mps"].get<double>(),
-                       g["worst_perturbed_mps"].get<double>(), g["falls"].get<int>());
+                       g["worst_perturbed_mps"].get<double>(), g["falls"].get<int>(), retention,
+                       share, price, label);
+  };
+  auto percent = [](const nlohmann::json& v) {
+    return v.is_number() ? fmt::format("{:.1f} %", 100 * v.get<double>()) : std::string();
+  };
+  if (r["methods"].empty()) {  // two recorded runs: no price
+    const std::string none = fmt::format("{:>8} {:>8}", "", "");
+    row(r["nominal"], percent(r["nominal_retention"]), "", none, "nominal");
+    row(r["robust"], percent(r["retention"]), percent(r["speed_share"]), none, "robust");
+  } else {
+    for (const nlohmann::json& m : r["methods"]) {
+      row(m["scores"], percent(m["retention"]), percent(m.value("speed_share", nlohmann::json())),
+          fmt::format("{:>8.2f} {:>6.0f} s", m["episodes_per_evaluation"].get<double>(),
+                      m["wall_s"].get<double>()),
+          m["method"].get<std::string>());
+    }
   }
-  out << fmt::format(
-      "  retention (robust worst / robust nominal) {:.1f} %, nominal gait's {:.1f} %; the robust "
-      "gait's nominal speed is {:.1f} % of the nominal gait's\n",
-      100 * r["retention"].get<double>(), 100 * r["nominal_retention"].get<double>(),
-      100 * r["speed_share"].get<double>());
-  for (const nlohmann::json& m : r["methods"]) {
-    out << fmt::format("  {}: {:.2f} episodes per evaluation, {:.1f} s\n",
-                       m["method"].get<std::string>(), m["episodes_per_evaluation"].get<double>(),
-                       m["wall_s"].get<double>());
-  }
+  out << "  speeds in m/s; retention: worst / own nominal; share: nominal speed / the nominal "
+         "gait's\n";
 }
 
 }  // namespace evogait::bench

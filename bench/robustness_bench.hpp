@@ -31,7 +31,11 @@ struct RobustnessBenchOptions {
   std::array<double, 2> friction{0.5, 1.5}, mass{0.85, 1.15}, gain{0.8, 1.2};
   double latency = 0.05;
   std::vector<std::string> sets;         // --set for both runs (gait.*, episode.*, optimizer.*)
-  std::vector<std::string> robust_sets;  // for the robust run alone (fitness.aggregate=..., M)
+  std::vector<std::string> robust_sets;  // for every robust run (fitness.episodes=5, ...)
+  // The robust runs to compare, each a space-separated list of settings on top of robust_sets,
+  // or "none" for Algorithm 1 as it is; empty: one, "none". The nominal runs are learned once
+  // per seed and shared by every method.
+  std::vector<std::string> methods;
 };
 
 // Two recorded gaits to score instead of evolving them: the runs resolved and their best genomes.
@@ -42,7 +46,9 @@ struct RecordedPair {
   const Genome* robust_genome = nullptr;
 };
 
-// Throws std::invalid_argument for bad options (naming them) before any work.
+// Throws std::invalid_argument for bad options (naming them) before any work. The result's
+// "robust", "retention", "speed_share" and "per_seed" are the first method's; "methods" has a
+// row for the nominal runs and one for every method, with its scores and its price.
 nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& options,
                                   const std::optional<RecordedPair>& recorded,
                                   std::ostream* progress);

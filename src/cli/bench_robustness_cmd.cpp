@@ -64,8 +64,11 @@ void AddBenchRobustness(CLI::App& bench, int& status) {
       ->capture_default_str();
   cmd->add_option("--set", o->bench.sets, "key=value settings for both runs (as learn's)");
   cmd->add_option("--robust-set", o->bench.robust_sets,
-                  "key=value settings for the robust run alone, e.g. fitness.aggregate=quantile "
-                  "or fitness.episodes=5");
+                  "key=value settings for every robust run, e.g. fitness.episodes=5");
+  cmd->add_option("--method", o->bench.methods,
+                  "A robust run to compare: key=value settings separated by spaces on top of "
+                  "--robust-set, or none for Algorithm 1 as it is; repeat it for several (the "
+                  "nominal runs are shared; the first method's is the result's \"robust\")");
   cmd->add_option("--nominal-run", o->nominal_run, "A recorded run to score as the nominal gait");
   cmd->add_option("--robust-run", o->robust_run, "A recorded run to score as the robust gait");
   AddDbOption(*cmd, o->db);
@@ -73,6 +76,10 @@ void AddBenchRobustness(CLI::App& bench, int& status) {
       "Examples:\n"
       "  # a nominal and a robust darwin gait, scored in 20 perturbed worlds\n"
       "  evogait bench robustness --robot darwin\n"
+      "  # Algorithm 1 against a race and a quantile, three seeds, one row each\n"
+      "  evogait bench robustness --robot darwin --seeds 3 --method none \\\n"
+      "      --method 'fitness.episodes=5 fitness.race=1' \\\n"
+      "      --method 'fitness.episodes=5 fitness.aggregate=quantile'\n"
       "  # score two recorded runs instead of evolving\n"
       "  evogait bench robustness --robot darwin --nominal-run 3 --robust-run 4");
   AddBenchRun(

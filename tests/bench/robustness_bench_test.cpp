@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 #include <string>
 
@@ -62,6 +63,51 @@ TEST(RobustnessBenchTest, EvolvesBothGaitsAndSaysWhatTheRobustOneCost) {
   std::ostringstream printed;
   PrintRobustnessBench(r, printed);
   EXPECT_NE(printed.str().find("retention"), std::string::npos);
+}
+
+// Several methods in one bench: the nominal runs are learned once and shared; every method has
+// its row with its scores and price, and the first one is the result's "robust".
+TEST(RobustnessBenchTest, ComparesMethodsAgainstOneNominalRun) {
+  std::ostringstream progress;
+  RobustnessBenchOptions o = Tiny();
+  o.methods = {"none", "fitness.episodes=2  fitness.aggregate=quantile"};
+  const nlohmann::json r = RunRobustnessBench(o, std::nullopt, &progress);
+  ASSERT_EQ(r["methods"].size(), 3u);
+  const std::string log = progress.str();
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 3) << log;
+  EXPECT_EQ(r["methods"][0]["method"], "nominal");
+  EXPECT_EQ(r["methods"][0]["scores"], r["nominal"]);
+  EXPECT_EQ(r["methods"][1]["method"], "robust (worst of M, seed 002 Algorithm 1)");
+  EXPECT_EQ(r["methods"][1]["scores"], r["robust"]);
+  EXPECT_EQ(r["methods"][1]["speed_share"], r["speed_share"]);
+  EXPECT_EQ(r["methods"][1]["episodes_per_evaluation"], 3.0);
+  EXPECT_EQ(r["methods"][2]["method"], "robust (fitness.episodes=2, fitness.aggregate=quantile)");
+  EXPECT_EQ(r["methods"][2]["episodes_per_evaluation"], 2.0);
+  EXPECT_EQ(r["methods"][2]["per_seed"].size(), 1u);
+  // The same method alone gives the same row: the shared nominal run changes nothing.
+  RobustnessBenchOptions alone = Tiny();
+  alone.methods = {"fitness.episodes=2 fitness.aggregate=quantile"};
+  const nlohmann::json a = RunRobustnessBench(alone, std::nullopt, nullptr);
+  EXPECT_EQ(a["robust"], r["methods"][2]["scores"]);
+  std::ostringstream printed;
+  PrintRobustnessBench(r, printed);
+  EXPECT_NE(printed.str().find("fitness.episodes=2, fitness.aggregate=quantile"), std::string::npos)
+      << printed.str();
+}
+
+TEST(RobustnessBenchTest, BadMethodsAreNamedBeforeAnyRunLearns) {
+  RobustnessBenchOptions o = Tiny();
+  o.methods = {"none", "fitness.episodes"};
+  EXPECT_EQ(test::ErrorOf([&] { RunRobustnessBench(o, std::nullopt, nullptr); }),
+            "--method must be key=value settings separated by spaces, or none, got "
+            "'fitness.episodes'");
+  o.methods = {" "};
+  EXPECT_EQ(test::ErrorOf([&] { RunRobustnessBench(o, std::nullopt, nullptr); }),
+            "--method must be key=value settings separated by spaces, or none, got an empty "
+            "one");
+  o.methods = {"none", "fitness.race=3"};  // refused by fitness robust, before the nominal run
+  EXPECT_EQ(test::ErrorOf([&] { RunRobustnessBench(o, std::nullopt, nullptr); }),
+            "robust: setting 'race' must be below episodes (3), got 3");
 }
 
 TEST(RobustnessBenchTest, BadRangesAreNamed) {
