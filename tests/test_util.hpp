@@ -22,6 +22,19 @@ std::string ErrorOf(F&& f) {
   return "no exception";
 }
 
+// The working folder changed for a scope, and back at its end (whatever the test's assertions
+// did in between).
+struct InFolder {
+  std::filesystem::path before = std::filesystem::current_path();
+  explicit InFolder(const std::filesystem::path& dir) {
+    std::filesystem::create_directories(dir);
+    std::filesystem::current_path(dir);
+  }
+  ~InFolder() { std::filesystem::current_path(before); }
+  InFolder(const InFolder&) = delete;
+  InFolder& operator=(const InFolder&) = delete;
+};
+
 // A scratch folder of the running test's own (its name holds the test's, so concurrent suites do
 // not collide), removed at the end; Write() puts a file in it, making its folders.
 struct ScratchDir {

@@ -6,6 +6,7 @@
 #include "model_files.hpp"
 
 #include <fmt/format.h>
+#include <tinyxml2.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -103,6 +104,66 @@ ModelPtr LoadFromFile(const std::filesystem::path& path) {
   }
   if (!m) throw std::invalid_argument(path.string() + ": MuJoCo: " + OneLine(err));
   return ModelPtr(m);
+}
+
+namespace {
+
+void Elements(tinyxml2::XMLElement* e, std::vector<tinyxml2::XMLElement*>* all) {
+  for (; e; e = e->NextSiblingElement()) {
+    all->push_back(e);
+    Elements(e->FirstChildElement(), all);
+  }
+}
+
+// An asset folder as MuJoCo 2.2.2 reads it: the model's folder, then the attribute, then the
+// file name, concatenated; hence the trailing separator.
+std::string AbsoluteFolder(const std::filesystem::path& base, const char* dir) {
+  std::string out = (base / (dir ? dir : "")).lexically_normal().string();
+  if (out.empty() || out.back() != '/') out += '/';
+  return out;
+}
+
+}  // namespace
+
+std::string LocatedText(const std::string& text, const std::filesystem::path& model) {
+  namespace fs = std::filesystem;
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS || !doc.RootElement()) {
+    return text;  // MuJoCo says what is wrong with it
+  }
+  const fs::path base = fs::absolute(model).parent_path();
+  std::vector<tinyxml2::XMLElement*> all;
+  Elements(doc.RootElement(), &all);
+  bool names_files = false;
+  std::vector<tinyxml2::XMLElement*> compilers;
+  for (tinyxml2::XMLElement* e : all) {
+    if (std::strcmp(e->Name(), "compiler") == 0) compilers.push_back(e);
+    const char* file = e->Attribute("file");
+    if (!file) continue;
+    names_files = true;
+    if (std::strcmp(e->Name(), "include") == 0 && !fs::path(file).is_absolute()) {
+      e->SetAttribute("file", (base / file).lexically_normal().c_str());
+    }
+  }
+  if (!names_files) return text;
+  if (compilers.empty()) {
+    compilers.push_back(doc.NewElement("compiler"));
+    doc.RootElement()->InsertFirstChild(compilers[0]);
+  }
+  for (const char* key : {"meshdir", "texturedir"}) {
+    // Each compiler that sets it (a later one overrides), or the first when none does.
+    bool set = false;
+    for (tinyxml2::XMLElement* c : compilers) {
+      const char* dir = c->Attribute(key);
+      if (!dir) continue;
+      set = true;
+      if (!fs::path(dir).is_absolute()) c->SetAttribute(key, AbsoluteFolder(base, dir).c_str());
+    }
+    if (!set) compilers[0]->SetAttribute(key, AbsoluteFolder(base, nullptr).c_str());
+  }
+  tinyxml2::XMLPrinter printer;
+  doc.Print(&printer);
+  return printer.CStr();
 }
 
 std::filesystem::path FindMesh(const std::string& mesh_file, const std::filesystem::path& model,

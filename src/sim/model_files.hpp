@@ -32,6 +32,12 @@ ModelPtr LoadFromText(const std::string& text, const std::string& vfs_name,
 // Loads an MJCF file (its meshes and includes resolve against its folder).
 ModelPtr LoadFromFile(const std::filesystem::path& path);
 
+// MJCF `text` read from `model` made to load from anywhere, as a recorded model does (under a
+// bare name, from whatever the working folder is): relative compiler meshdir and texturedir and
+// relative <include> files made absolute against the model's folder, where MuJoCo resolves them.
+// The text as it is when it names no file.
+std::string LocatedText(const std::string& text, const std::filesystem::path& model);
+
 // Where the mesh a model names `mesh_file` is, as a canonical path: relative to the model's
 // folder (or one of `mesh_paths`), absolute, file://PATH, or package://PKG/REST, looked for as
 // ROS finds packages: DIR/PKG/REST and DIR/REST for each of `mesh_paths` and of the folders in

@@ -211,12 +211,12 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 
 std::shared_ptr<const Robot> LoadToml(const std::filesystem::path& toml_path) {
   std::string toml_text = sim::ReadFile(toml_path, "the robot description");
+  const std::filesystem::path model = sim::ModelFileOf(toml_text, toml_path);
   std::string model_text;
-  sim::ModelPtr m =
-      sim::LoadModelFile(sim::ModelFileOf(toml_text, toml_path), &model_text, nullptr);
+  sim::ModelPtr m = sim::LoadModelFile(model, &model_text, nullptr);
   sim::RobotParts parts = sim::ReadRobotToml(toml_text, toml_path.string(), m.get());
   return RobotLoader::Make(std::move(m), std::move(parts), toml_path.string(),
-                           std::move(model_text), std::move(toml_text));
+                           sim::LocatedText(model_text, model), std::move(toml_text));
 }
 
 }  // namespace
@@ -258,6 +258,8 @@ std::shared_ptr<const Robot> Robot::FromModel(
   sim::ServosFromMotors(m.get(), model.string(), inferred);
   sim::RobotParts parts = sim::InferRobot(m.get(), model.stem().string(), model.string(), inferred);
   parts.model_notes = std::move(notes);
+  // A URDF's MJCF names its meshes absolutely already.
+  if (sim::Lower(model.extension().string()) != ".urdf") text = sim::LocatedText(text, model);
   return RobotLoader::Make(std::move(m), std::move(parts), model.string(), std::move(text));
 }
 

@@ -189,8 +189,8 @@ if [ "$(nproc)" -ge 2 ]; then
   says bound-warning "mpi: warning: rank 1 runs 2 threads on 1 core it is bound to: start mpirun with --bind-to none"
 fi
 
-# Ranks that see different mesh files (each node its own disk: here each rank its own working
-# folder, against which the model's meshdir resolves).
+# Ranks that see different mesh files at the model's path (each node its own disk: here rank 1
+# in a mount namespace of its own, where the model's assets folder is another one).
 mkdir -p "$work/a/assets" "$work/b/assets" "$work/c"
 cat >"$work/a/bot.xml" <<'EOF'
 <mujoco model="meshbot">
@@ -227,12 +227,22 @@ box 0.02 >"$work/a/assets/box.obj"
 box 0.04 >"$work/b/assets/box.obj"
 mesh=(learn --model "$work/a/bot.xml" --no-stand --budget 8 --set episode.duration=0.5 --mpi
       --no-db)
-check meshes-differ 2 "${mpirun[@]}" -np 1 -wdir "$work/a" "$bin" "${mesh[@]}" --out "$work/x" \
-  : -np 1 -wdir "$work/b" "$bin" "${mesh[@]}" --out "$work/x"
-says meshes-differ "--mpi: rank 1 rebuilt a different robot or task from rank 0's files"
-check meshes-missing 2 "${mpirun[@]}" -np 1 -wdir "$work/a" "$bin" "${mesh[@]}" --out "$work/x" \
+# Rank 1 of an MPMD line in a mount namespace of its own: in_ns DIR TARGET COMMAND... runs
+# COMMAND where TARGET holds DIR's files.
+# shellcheck disable=SC2016  # $0, $1 and $@ are the inner shell's
+in_ns=(unshare -m sh -c 'mount --bind "$0" "$1" && shift && exec "$@"')
+if unshare -m true 2>/dev/null; then
+  check meshes-differ 2 "${mpirun[@]}" -np 1 "$bin" "${mesh[@]}" --out "$work/x" \
+    : -np 1 "${in_ns[@]}" "$work/b/assets" "$work/a/assets" "$bin" "${mesh[@]}" --out "$work/x"
+  says meshes-differ "--mpi: rank 1 rebuilt a different robot or task from rank 0's files"
+  check meshes-missing 2 "${mpirun[@]}" -np 1 "$bin" "${mesh[@]}" --out "$work/x" \
+    : -np 1 "${in_ns[@]}" "$work/c" "$work/a/assets" "$bin" "${mesh[@]}" --out "$work/x"
+  says meshes-missing "--mpi: rank 1 could not load the run"
+else
+  echo "skip meshes-differ, meshes-missing: no mount namespace here (unshare -m, as root)"
+fi
+# From any working folder, every rank reads the files the model's folder gives.
+check meshes-same 0 "${mpirun[@]}" -np 1 -wdir "$work/a" "$bin" "${mesh[@]}" --out "$work/x" \
   : -np 1 -wdir "$work/c" "$bin" "${mesh[@]}" --out "$work/x"
-says meshes-missing "--mpi: rank 1 could not load the run"
-check meshes-same 0 "${mpirun[@]}" -np 2 -wdir "$work/a" "$bin" "${mesh[@]}" --out "$work/x"
 
 exit $fail

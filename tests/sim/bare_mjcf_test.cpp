@@ -86,5 +86,36 @@ TEST(BareMjcf, ACompletedModelFindsItsMeshes) {
   EXPECT_EQ(robot->model()->nmesh, 1);
 }
 
+// The text a run records loads from any folder: its includes and asset folders are made absolute
+// (MuJoCo resolves them against the model's own folder); a model naming no file keeps its text.
+TEST(BareMjcf, ARecordedModelFindsItsIncludesAndMeshesFromAnyFolder) {
+  Scratch s;
+  fs::create_directories(s.dir / "robot" / "assets");
+  test::WriteStlCube(s.dir / "robot" / "assets" / "box.stl", 0.05f);
+  s.Write("robot/assets.xml",
+          "<mujocoinclude><asset><mesh name=\"box\" file=\"box.stl\"/></asset></mujocoinclude>");
+  std::string xml = ReplaceAll(test::MenagerieQuadruped(), "<worldbody>",
+                               "<include file=\"assets.xml\"/><worldbody>");
+  xml = ReplaceAll(xml, "autolimits=\"true\"/>", "autolimits=\"true\" meshdir=\"assets\"/>");
+  xml = ReplaceAll(xml, "<geom class=\"visual\" type=\"box\" size=\"0.19 0.05 0.05\"/>",
+                   "<geom class=\"visual\" type=\"mesh\" mesh=\"box\"/>");
+  s.Write("robot/meshy.xml", xml);
+  std::shared_ptr<const Robot> robot;
+  {
+    test::InFolder in(s.dir);
+    robot = Robot::FromModel("robot/meshy.xml");
+  }
+  const std::string dir = fs::weakly_canonical(s.dir).string();
+  EXPECT_NE(robot->model_text().find("<include file=\"" + dir + "/robot/assets.xml\"/>"),
+            std::string::npos)
+      << robot->model_text();
+  EXPECT_NE(robot->model_text().find("meshdir=\"" + dir + "/robot/assets/\""), std::string::npos);
+  test::InFolder elsewhere(s.dir / "elsewhere");
+  EXPECT_EQ(Robot::FromModelString(robot->model_text(), "meshy")->model()->nmesh, 1);
+
+  const fs::path plain = s.Write("plain.xml", test::MenagerieQuadruped());
+  EXPECT_EQ(Robot::FromModel(plain)->model_text(), test::MenagerieQuadruped());
+}
+
 }  // namespace
 }  // namespace evogait

@@ -182,6 +182,21 @@ TEST(RobotFolder, ReferencedFilesComeAlongOrAreNamed) {
   EXPECT_EQ(folder.files[0].first, fs::absolute(s.dir / "src" / "assets" / "box.stl"));
   EXPECT_EQ(folder.files[0].second, fs::path("assets/box.stl"));
   ExpectSameRobot(*Robot::FromModel(model), *WriteAndLoad(folder, s.dir / "quad"));
+  {
+    // A recorded robot carries its model's text and loads it again, for replay or resume, from
+    // whatever folder the user works in: the model and the folder, each given by a relative
+    // path, find their meshes from anywhere else.
+    std::shared_ptr<const Robot> from_model, from_folder;
+    {
+      test::InFolder in(s.dir);
+      from_model = Robot::FromModel("src/quad.xml");
+      from_folder = Robot::Load("quad/robot.toml");
+    }
+    test::InFolder elsewhere(s.dir / "elsewhere");
+    ExpectSameRobot(*from_model, *Robot::FromModelString(from_model->model_text(), "quad"));
+    ExpectSameRobot(*from_folder,
+                    *Robot::FromStrings(from_folder->model_text(), from_folder->toml_text()));
+  }
 
   // Unnamed feet are named in a model that finds its meshes beside it.
   std::string unnamed = xml;
