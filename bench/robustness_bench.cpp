@@ -15,6 +15,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -80,36 +82,56 @@ struct Learned {
   int64_t evaluations = 0, episodes = 0;
 };
 
-// A method's settings: "none" is Algorithm 1 as it is, anything else key=value words.
-std::vector<std::string> MethodSets(const std::string& method) {
+// A robust run to compare: settings for it, and seed 002 4.2's refinement: a nominal phase of
+// `refine` evaluations first, then Algorithm 1 from that phase's best for the rest of the
+// budget (0: Algorithm 1 from the gait's own start).
+struct Method {
   std::vector<std::string> sets;
-  std::istringstream words(method);
-  for (std::string w; words >> w;) sets.push_back(w);
-  if (sets.size() == 1 && sets[0] == "none") return {};
-  if (sets.empty()) {
-    throw std::invalid_argument(
-        "--method must be key=value settings separated by spaces, or none, got an empty one");
-  }
-  for (const std::string& w : sets) {
-    if (w.find('=') == std::string::npos) {
-      throw std::invalid_argument(fmt::format(
-          "--method must be key=value settings separated by spaces, or none, got '{}'", method));
+  int64_t refine = 0;
+  std::string label;
+};
+
+constexpr const char* kMethodForm =
+    "--method must be key=value settings separated by spaces (and refine=N), or none";
+
+// "none" is Algorithm 1 as it is, anything else key=value words; refine=N is the bench's own.
+Method ParseMethod(const std::string& text, const RobustnessBenchOptions& o) {
+  Method m;
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) words.push_back(w);
+  if (words.empty()) throw std::invalid_argument(fmt::format("{}, got an empty one", kMethodForm));
+  if (words.size() != 1 || words[0] != "none") {
+    for (const std::string& w : words) {
+      if (w.find('=') == std::string::npos) {
+        throw std::invalid_argument(fmt::format("{}, got '{}'", kMethodForm, text));
+      }
+      if (w.rfind("refine=", 0) == 0) {
+        const std::string n = w.substr(std::strlen("refine="));
+        char* end = nullptr;
+        const long long v = std::strtoll(n.c_str(), &end, 10);
+        if (n.empty() || *end != '\0' || v <= 0 || v >= o.budget) {
+          throw std::invalid_argument(fmt::format(
+              "--method: refine must be a number of evaluations in [1, {}) (--budget {}), got "
+              "'{}'",
+              o.budget, o.budget, n));
+        }
+        m.refine = v;
+      } else {
+        m.sets.push_back(w);
+      }
     }
   }
-  return sets;
-}
-
-std::string MethodLabel(const std::vector<std::string>& robust_sets,
-                        const std::vector<std::string>& method_sets) {
-  std::vector<std::string> all = robust_sets;
-  all.insert(all.end(), method_sets.begin(), method_sets.end());
-  return all.empty() ? std::string("robust (worst of M, seed 002 Algorithm 1)")
-                     : fmt::format("robust ({})", fmt::join(all, ", "));
+  std::vector<std::string> all = o.robust_sets;
+  if (m.refine > 0) all.push_back(fmt::format("refine={}", m.refine));
+  all.insert(all.end(), m.sets.begin(), m.sets.end());
+  m.label = all.empty() ? std::string("robust (worst of M, seed 002 Algorithm 1)")
+                        : fmt::format("robust ({})", fmt::join(all, ", "));
+  return m;
 }
 
 // The learn run of one seed: nominal (method == nullptr) or robust with the method's settings.
-LearnConfig ConfigOf(const RobustnessBenchOptions& o, uint64_t seed,
-                     const std::vector<std::string>* method) {
+LearnConfig ConfigOf(const RobustnessBenchOptions& o, uint64_t seed, const Method* method) {
   LearnConfig c;
   c.robot = o.robot;
   c.budget = o.budget;
@@ -123,19 +145,18 @@ LearnConfig ConfigOf(const RobustnessBenchOptions& o, uint64_t seed,
     c.Set(fmt::format("fitness.gain=[{},{}]", o.gain[0], o.gain[1]));
     c.Set(fmt::format("fitness.latency=[{},{}]", o.latency, o.latency));
     for (const std::string& s : o.robust_sets) c.Set(s);
-    for (const std::string& s : *method) c.Set(s);
+    for (const std::string& s : method->sets) c.Set(s);
   }
   return c;
 }
 
-Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed,
-                 const std::vector<std::string>* method, std::ostream* progress) {
-  Learned out{Resolve(ConfigOf(o, seed, method)), {}, 0, 0, 0};
+// `what` follows the fitness's name in the progress line.
+Learned LearnConfigured(const LearnConfig& c, const std::string& what, std::ostream* progress) {
+  Learned out{Resolve(c), {}, 0, 0, 0};
   if (progress) {
-    *progress << fmt::format(
-        "bench robustness: seed {}: learning {} ({}, {}{}, {} evaluations)\n", seed,
-        out.run.robot().name(), out.run.gait(), out.run.fitness(),
-        method && !method->empty() ? fmt::format(" {}", fmt::join(*method, " ")) : "", o.budget);
+    *progress << fmt::format("bench robustness: seed {}: learning {} ({}, {}{}, {} evaluations)\n",
+                             c.seed, out.run.robot().name(), out.run.gait(), out.run.fitness(),
+                             what, c.budget);
   }
   const auto t0 = std::chrono::steady_clock::now();
   const LearnResult r = Learn(out.run.setup);
@@ -143,6 +164,27 @@ Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed,
   out.genome = r.best_genome;
   out.evaluations = r.evaluations;
   out.episodes = r.episodes;
+  return out;
+}
+
+Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed, const Method* method,
+                 std::ostream* progress) {
+  LearnConfig c = ConfigOf(o, seed, method);
+  if (!method) return LearnConfigured(c, "", progress);
+  const std::string sets =
+      method->sets.empty() ? "" : fmt::format(" {}", fmt::join(method->sets, " "));
+  if (method->refine == 0) return LearnConfigured(c, sets, progress);
+  // Seed 002 4.2: the robust phase refines the nominal phase's best (as learn --init-from).
+  LearnConfig first = ConfigOf(o, seed, nullptr);
+  first.budget = method->refine;
+  const Learned nominal = LearnConfigured(first, ", the nominal phase of refine", progress);
+  c.budget = o.budget - nominal.evaluations;
+  c.initial_genome = nominal.genome;
+  for (const Parameter& p : nominal.run.setup.space.parameters()) c.initial_names.push_back(p.name);
+  Learned out = LearnConfigured(c, sets + ", refining the nominal phase's best", progress);
+  out.wall_s += nominal.wall_s;
+  out.evaluations += nominal.evaluations;
+  out.episodes += nominal.episodes;
   return out;
 }
 
@@ -177,6 +219,7 @@ nlohmann::json MethodJson(const MethodRuns& m, const Scored* nominal) {
   nlohmann::json j = {{"method", m.label},
                       {"episodes_per_evaluation",
                        m.evaluations > 0 ? static_cast<double>(m.episodes) / m.evaluations : 0.0},
+                      {"evaluations", m.evaluations},
                       {"wall_s", m.wall_s}};
   if (!m.scored.empty()) {
     const Scored c = Combine(m.scored);
@@ -212,14 +255,14 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
   if (recorded && !o.methods.empty()) {
     throw std::invalid_argument("--method evolves gaits: it does not go with --robust-run");
   }
-  std::vector<std::vector<std::string>> method_sets;
+  std::vector<Method> method_specs;
   for (const std::string& m : o.methods.empty() ? std::vector<std::string>{"none"} : o.methods) {
-    method_sets.push_back(MethodSets(m));
+    method_specs.push_back(ParseMethod(m, o));
   }
   if (!recorded) {
     // Every run's settings resolve before the first one learns for minutes.
     Resolve(ConfigOf(o, 1, nullptr));
-    for (const auto& m : method_sets) Resolve(ConfigOf(o, 1, &m));
+    for (const Method& m : method_specs) Resolve(ConfigOf(o, 1, &m));
   }
   // The worlds, common to both gaits and every seed.
   std::vector<Randomization> worlds;
@@ -235,7 +278,7 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
 
   MethodRuns nominal{"nominal", {}, 0, 0, 0};
   std::vector<MethodRuns> methods;
-  for (const auto& m : method_sets) methods.push_back({MethodLabel(o.robust_sets, m), {}, 0, 0, 0});
+  for (const Method& m : method_specs) methods.push_back({m.label, {}, 0, 0, 0});
   std::string robot, gait;
   if (recorded) {
     nominal.scored.push_back(Score(*recorded->nominal, *recorded->nominal_genome, worlds));
@@ -246,8 +289,8 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
     for (int s = 1; s <= o.seeds; ++s) {
       for (size_t k = 0; k <= methods.size(); ++k) {
         MethodRuns& runs = k == 0 ? nominal : methods[k - 1];
-        const Learned l =
-            LearnOne(o, static_cast<uint64_t>(s), k == 0 ? nullptr : &method_sets[k - 1], progress);
+        const Learned l = LearnOne(o, static_cast<uint64_t>(s),
+                                   k == 0 ? nullptr : &method_specs[k - 1], progress);
         runs.scored.push_back(Score(l.run, l.genome, worlds));
         runs.wall_s += l.wall_s;
         runs.evaluations += l.evaluations;

@@ -67,8 +67,10 @@ void AddBenchRobustness(CLI::App& bench, int& status) {
                   "key=value settings for every robust run, e.g. fitness.episodes=5");
   cmd->add_option("--method", o->bench.methods,
                   "A robust run to compare: key=value settings separated by spaces on top of "
-                  "--robust-set, or none for Algorithm 1 as it is; repeat it for several (the "
-                  "nominal runs are shared; the first method's is the result's \"robust\")");
+                  "--robust-set, or none for Algorithm 1 as it is; refine=N among them runs "
+                  "seed 002's refinement (N nominal evaluations, then Algorithm 1 from their "
+                  "best for the rest of --budget). Repeat it for several (the nominal runs are "
+                  "shared; the first method's is the result's \"robust\")");
   cmd->add_option("--nominal-run", o->nominal_run, "A recorded run to score as the nominal gait");
   cmd->add_option("--robust-run", o->robust_run, "A recorded run to score as the robust gait");
   AddDbOption(*cmd, o->db);

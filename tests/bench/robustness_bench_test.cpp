@@ -95,16 +95,42 @@ TEST(RobustnessBenchTest, ComparesMethodsAgainstOneNominalRun) {
       << printed.str();
 }
 
+// Seed 002 4.2's refinement: a nominal phase, then Algorithm 1 from its best, both phases
+// within the one budget and both paid for in the method's row.
+TEST(RobustnessBenchTest, RefinementRunsANominalPhaseThenTheRobustOneFromItsBest) {
+  std::ostringstream progress;
+  RobustnessBenchOptions o = Tiny();
+  o.budget = 24;
+  o.methods = {"refine=8"};
+  const nlohmann::json r = RunRobustnessBench(o, std::nullopt, &progress);
+  const nlohmann::json& row = r["methods"][1];
+  EXPECT_EQ(row["method"], "robust (refine=8)");
+  EXPECT_NE(progress.str().find("the nominal phase of refine, 8 evaluations"), std::string::npos)
+      << progress.str();
+  EXPECT_NE(progress.str().find("refining the nominal phase's best"), std::string::npos);
+  // One episode an evaluation in the nominal phase, three after it: the phases' evaluations
+  // follow from the row's, and each ends at the first generation boundary past its budget.
+  const double evaluations = row["evaluations"].get<double>();
+  const double episodes = row["episodes_per_evaluation"].get<double>() * evaluations;
+  const double nominal_phase = (3 * evaluations - episodes) / 2;
+  EXPECT_GE(evaluations, 24);
+  EXPECT_GE(nominal_phase, 8);
+  EXPECT_LT(nominal_phase, 24);
+}
+
 TEST(RobustnessBenchTest, BadMethodsAreNamedBeforeAnyRunLearns) {
   RobustnessBenchOptions o = Tiny();
   o.methods = {"none", "fitness.episodes"};
   EXPECT_EQ(test::ErrorOf([&] { RunRobustnessBench(o, std::nullopt, nullptr); }),
-            "--method must be key=value settings separated by spaces, or none, got "
-            "'fitness.episodes'");
+            "--method must be key=value settings separated by spaces (and refine=N), or none, "
+            "got 'fitness.episodes'");
   o.methods = {" "};
   EXPECT_EQ(test::ErrorOf([&] { RunRobustnessBench(o, std::nullopt, nullptr); }),
-            "--method must be key=value settings separated by spaces, or none, got an empty "
-            "one");
+            "--method must be key=value settings separated by spaces (and refine=N), or none, "
+            "got an empty one");
+  o.methods = {"refine=12"};
+  EXPECT_EQ(test::ErrorOf([&] { RunRobustnessBench(o, std::nullopt, nullptr); }),
+            "--method: refine must be a number of evaluations in [1, 12) (--budget 12), got '12'");
   o.methods = {"none", "fitness.race=3"};  // refused by fitness robust, before the nominal run
   EXPECT_EQ(test::ErrorOf([&] { RunRobustnessBench(o, std::nullopt, nullptr); }),
             "robust: setting 'race' must be below episodes (3), got 3");
