@@ -24,6 +24,7 @@
 #include "evogait/core/stats.hpp"
 #include "evogait/eval/learn.hpp"
 #include "evogait/gait/gait.hpp"
+#include "evogait/run/recording.hpp"
 #include "evogait/sim/episode.hpp"
 
 namespace evogait::bench {
@@ -80,6 +81,7 @@ struct Learned {
   Genome genome;
   double wall_s = 0;
   int64_t evaluations = 0, episodes = 0;
+  int64_t run_id = 0;  // recorded (options.record_db), 0: not
 };
 
 // A robust run to compare: settings for it, and seed 002 4.2's refinement: a nominal phase of
@@ -150,38 +152,53 @@ LearnConfig ConfigOf(const RobustnessBenchOptions& o, uint64_t seed, const Metho
   return c;
 }
 
-// `what` follows the fitness's name in the progress line.
-Learned LearnConfigured(const LearnConfig& c, const std::string& what, std::ostream* progress) {
-  Learned out{Resolve(c), {}, 0, 0, 0};
+// `what` follows the fitness's name in the progress line; `name` is the recorded run's.
+Learned LearnConfigured(const LearnConfig& c, const std::string& what, const std::string& name,
+                        const RobustnessBenchOptions& o, std::ostream* progress) {
+  Learned out{Resolve(c), {}, 0, 0, 0, 0};
   if (progress) {
     *progress << fmt::format("bench robustness: seed {}: learning {} ({}, {}{}, {} evaluations)\n",
                              c.seed, out.run.robot().name(), out.run.gait(), out.run.fitness(),
                              what, c.budget);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const LearnResult r = Learn(out.run.setup);
+  if (o.record_db.empty()) {
+    const LearnResult r = Learn(out.run.setup);
+    out.genome = r.best_genome;
+    out.evaluations = r.evaluations;
+    out.episodes = r.episodes;
+  } else {
+    Recording recording;
+    recording.create_db = o.record_db;
+    recording.name = fmt::format("robustness: {}, seed {}", name, c.seed);
+    const RunRecord r = LearnRecorded(out.run, recording);
+    out.genome = r.best->genome;
+    out.evaluations = r.evaluations;
+    out.episodes = r.episodes;
+    out.run_id = r.id;
+  }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.genome = r.best_genome;
-  out.evaluations = r.evaluations;
-  out.episodes = r.episodes;
   return out;
 }
 
 Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed, const Method* method,
                  std::ostream* progress) {
   LearnConfig c = ConfigOf(o, seed, method);
-  if (!method) return LearnConfigured(c, "", progress);
+  if (!method) return LearnConfigured(c, "", "nominal", o, progress);
   const std::string sets =
       method->sets.empty() ? "" : fmt::format(" {}", fmt::join(method->sets, " "));
-  if (method->refine == 0) return LearnConfigured(c, sets, progress);
+  if (method->refine == 0) return LearnConfigured(c, sets, method->label, o, progress);
   // Seed 002 4.2: the robust phase refines the nominal phase's best (as learn --init-from).
   LearnConfig first = ConfigOf(o, seed, nullptr);
   first.budget = method->refine;
-  const Learned nominal = LearnConfigured(first, ", the nominal phase of refine", progress);
+  const Learned nominal = LearnConfigured(first, ", the nominal phase of refine",
+                                          "the nominal phase of " + method->label, o, progress);
   c.budget = o.budget - nominal.evaluations;
   c.initial_genome = nominal.genome;
   for (const Parameter& p : nominal.run.setup.space.parameters()) c.initial_names.push_back(p.name);
-  Learned out = LearnConfigured(c, sets + ", refining the nominal phase's best", progress);
+  c.init_from = nominal.run_id;
+  Learned out =
+      LearnConfigured(c, sets + ", refining the nominal phase's best", method->label, o, progress);
   out.wall_s += nominal.wall_s;
   out.evaluations += nominal.evaluations;
   out.episodes += nominal.episodes;
@@ -213,6 +230,7 @@ struct MethodRuns {
   std::vector<Scored> scored;
   double wall_s = 0;
   int64_t evaluations = 0, episodes = 0;
+  std::vector<int64_t> run_ids;  // recorded, one a seed
 };
 
 nlohmann::json MethodJson(const MethodRuns& m, const Scored* nominal) {
@@ -221,6 +239,7 @@ nlohmann::json MethodJson(const MethodRuns& m, const Scored* nominal) {
                        m.evaluations > 0 ? static_cast<double>(m.episodes) / m.evaluations : 0.0},
                       {"evaluations", m.evaluations},
                       {"wall_s", m.wall_s}};
+  if (!m.run_ids.empty()) j["run_ids"] = m.run_ids;
   if (!m.scored.empty()) {
     const Scored c = Combine(m.scored);
     j["scores"] = GaitJson(c);
@@ -252,6 +271,10 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
   if (!(o.latency >= 0 && o.latency <= 1)) {
     throw std::invalid_argument(fmt::format("--latency must be in [0, 1] s, got {}", o.latency));
   }
+  if (recorded && !o.record_db.empty()) {
+    throw std::invalid_argument(
+        "--record records the runs the bench learns: not with --robust-run");
+  }
   if (recorded && !o.methods.empty()) {
     throw std::invalid_argument("--method evolves gaits: it does not go with --robust-run");
   }
@@ -276,9 +299,9 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
     worlds.push_back(r);
   }
 
-  MethodRuns nominal{"nominal", {}, 0, 0, 0};
+  MethodRuns nominal{"nominal", {}, 0, 0, 0, {}};
   std::vector<MethodRuns> methods;
-  for (const Method& m : method_specs) methods.push_back({m.label, {}, 0, 0, 0});
+  for (const Method& m : method_specs) methods.push_back({m.label, {}, 0, 0, 0, {}});
   std::string robot, gait;
   if (recorded) {
     nominal.scored.push_back(Score(*recorded->nominal, *recorded->nominal_genome, worlds));
@@ -295,6 +318,7 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
         runs.wall_s += l.wall_s;
         runs.evaluations += l.evaluations;
         runs.episodes += l.episodes;
+        if (l.run_id > 0) runs.run_ids.push_back(l.run_id);
         robot = l.run.robot().name();
         gait = l.run.gait();
       }
@@ -368,6 +392,12 @@ void PrintRobustnessBench(const nlohmann::json& r, std::ostream& out) {
   }
   out << "  speeds in m/s; retention: worst / own nominal; share: nominal speed / the nominal "
          "gait's\n";
+  for (const nlohmann::json& m : r["methods"]) {
+    if (m.contains("run_ids")) {
+      out << fmt::format("  recorded: {} runs {}\n", m["method"].get<std::string>(),
+                         fmt::join(m["run_ids"].get<std::vector<int64_t>>(), ", "));
+    }
+  }
 }
 
 }  // namespace evogait::bench

@@ -36,6 +36,9 @@ struct RobustnessBenchOptions {
   // or "none" for Algorithm 1 as it is; empty: one, "none". The nominal runs are learned once
   // per seed and shared by every method.
   std::vector<std::string> methods;
+  // A run database to record every run the bench learns in (replay, video, report; recorded
+  // pairs score again as RecordedPair), named "robustness: WHAT, seed S"; empty: none.
+  std::string record_db;
 };
 
 // Two recorded gaits to score instead of evolving them: the runs resolved and their best genomes.

@@ -31,6 +31,7 @@ void AddBenchRobustness(CLI::App& bench, int& status) {
     evogait::bench::RobustnessBenchOptions bench;
     std::vector<double> friction{0.5, 1.5}, mass{0.85, 1.15}, gain{0.8, 1.2};
     std::string nominal_run, robust_run, db = kDefaultDbFile;
+    bool record = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = bench.add_subcommand(
@@ -73,6 +74,9 @@ void AddBenchRobustness(CLI::App& bench, int& status) {
                   "shared; the first method's is the result's \"robust\")");
   cmd->add_option("--nominal-run", o->nominal_run, "A recorded run to score as the nominal gait");
   cmd->add_option("--robust-run", o->robust_run, "A recorded run to score as the robust gait");
+  cmd->add_flag("--record", o->record,
+                "Record every run the bench learns in --db, named 'robustness: METHOD, seed S' "
+                "(replay, video or report them; --nominal-run/--robust-run score them again)");
   AddDbOption(*cmd, o->db);
   cmd->footer(
       "Examples:\n"
@@ -90,6 +94,7 @@ void AddBenchRobustness(CLI::App& bench, int& status) {
         o->bench.friction = RangeOf(o->friction, "friction");
         o->bench.mass = RangeOf(o->mass, "mass");
         o->bench.gain = RangeOf(o->gain, "gain");
+        if (o->record) o->bench.record_db = o->db;
         if (o->nominal_run.empty() != o->robust_run.empty()) {
           throw std::invalid_argument("--nominal-run and --robust-run go together");
         }

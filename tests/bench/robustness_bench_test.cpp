@@ -7,6 +7,8 @@
 #include <string>
 
 #include "../test_util.hpp"
+#include "evogait/run/recorded.hpp"
+#include "evogait/store/store.hpp"
 
 namespace evogait::bench {
 namespace {
@@ -116,6 +118,31 @@ TEST(RobustnessBenchTest, RefinementRunsANominalPhaseThenTheRobustOneFromItsBest
   EXPECT_GE(evaluations, 24);
   EXPECT_GE(nominal_phase, 8);
   EXPECT_LT(nominal_phase, 24);
+}
+
+// --record: the runs the bench learns are in the database, and the recorded pair scores as the
+// bench scored the gaits it evolved; recording changes nothing of what is learned.
+TEST(RobustnessBenchTest, RecordedRunsScoreAgainAsTheBenchScoredThem) {
+  test::ScratchDir s;
+  RobustnessBenchOptions o = Tiny();
+  o.record_db = (s.dir / "bench.db").string();
+  const nlohmann::json r = RunRobustnessBench(o, std::nullopt, nullptr);
+  const std::vector<int64_t> nominal = r["methods"][0]["run_ids"],
+                             robust = r["methods"][1]["run_ids"];
+  ASSERT_EQ(nominal.size(), 1u);
+  ASSERT_EQ(robust.size(), 1u);
+  RunStore store(o.record_db, RunStore::Mode::kReadOnly);
+  const RecordedRun a = LoadRecordedRun(store, nominal[0]), b = LoadRecordedRun(store, robust[0]);
+  EXPECT_EQ(a.record.name, "robustness: nominal, seed 1");
+  EXPECT_EQ(b.record.name, "robustness: robust (worst of M, seed 002 Algorithm 1), seed 1");
+  const nlohmann::json again = RunRobustnessBench(
+      Tiny(),
+      RecordedPair{&a.resolved, &a.record.best->genome, &b.resolved, &b.record.best->genome},
+      nullptr);
+  EXPECT_EQ(again["nominal"], r["nominal"]);
+  EXPECT_EQ(again["robust"], r["robust"]);
+  RobustnessBenchOptions unrecorded = Tiny();
+  EXPECT_EQ(RunRobustnessBench(unrecorded, std::nullopt, nullptr)["robust"], r["robust"]);
 }
 
 TEST(RobustnessBenchTest, BadMethodsAreNamedBeforeAnyRunLearns) {

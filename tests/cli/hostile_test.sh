@@ -149,6 +149,7 @@ done <<'CASES'
 2|--mpi-no-work-on-root needs --mpi|learn --mpi-no-work-on-root --db run.db --out new
 2|--friction must be LO,HI (two numbers), got 1 value(s)|bench robustness --friction 1
 2|--nominal-run and --robust-run go together|bench robustness --nominal-run 1 --db run.db
+2|--record records the runs the bench learns: not with --robust-run|bench robustness --record --nominal-run 1 --robust-run 1 --db run.db
 2|--method must be key=value settings separated by spaces (and refine=N), or none, got 'fitness.race'|bench robustness --method fitness.race
 2|robust: setting 'race' must be below episodes (3), got 5|bench robustness --method fitness.race=5
 2|run 2 has no individuals yet|bench hardware --run 2 --db run.db
