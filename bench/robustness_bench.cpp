@@ -17,8 +17,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "evogait/core/rng.hpp"
 #include "evogait/core/stats.hpp"
@@ -181,18 +183,30 @@ Learned LearnConfigured(const LearnConfig& c, const std::string& what, const std
   return out;
 }
 
+// The nominal phases learned so far, by (seed, evaluations): methods refining after the same
+// nominal phase share it, as every method shares the nominal run.
+using NominalPhases = std::map<std::pair<uint64_t, int64_t>, Learned>;
+
 Learned LearnOne(const RobustnessBenchOptions& o, uint64_t seed, const Method* method,
-                 std::ostream* progress) {
+                 NominalPhases* phases, std::ostream* progress) {
   LearnConfig c = ConfigOf(o, seed, method);
   if (!method) return LearnConfigured(c, "", "nominal", o, progress);
   const std::string sets =
       method->sets.empty() ? "" : fmt::format(" {}", fmt::join(method->sets, " "));
   if (method->refine == 0) return LearnConfigured(c, sets, method->label, o, progress);
   // Seed 002 4.2: the robust phase refines the nominal phase's best (as learn --init-from).
-  LearnConfig first = ConfigOf(o, seed, nullptr);
-  first.budget = method->refine;
-  const Learned nominal = LearnConfigured(first, ", the nominal phase of refine",
-                                          "the nominal phase of " + method->label, o, progress);
+  auto phase = phases->find({seed, method->refine});
+  if (phase == phases->end()) {
+    LearnConfig first = ConfigOf(o, seed, nullptr);
+    first.budget = method->refine;
+    phase = phases
+                ->emplace(std::make_pair(seed, method->refine),
+                          LearnConfigured(first, ", the nominal phase of refine",
+                                          fmt::format("nominal phase of refine={}", method->refine),
+                                          o, progress))
+                .first;
+  }
+  const Learned& nominal = phase->second;
   c.budget = o.budget - nominal.evaluations;
   c.initial_genome = nominal.genome;
   for (const Parameter& p : nominal.run.setup.space.parameters()) c.initial_names.push_back(p.name);
@@ -309,11 +323,12 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
     robot = recorded->nominal->robot().name();
     gait = recorded->nominal->gait();
   } else {
+    NominalPhases phases;
     for (int s = 1; s <= o.seeds; ++s) {
       for (size_t k = 0; k <= methods.size(); ++k) {
         MethodRuns& runs = k == 0 ? nominal : methods[k - 1];
         const Learned l = LearnOne(o, static_cast<uint64_t>(s),
-                                   k == 0 ? nullptr : &method_specs[k - 1], progress);
+                                   k == 0 ? nullptr : &method_specs[k - 1], &phases, progress);
         runs.scored.push_back(Score(l.run, l.genome, worlds));
         runs.wall_s += l.wall_s;
         runs.evaluations += l.evaluations;

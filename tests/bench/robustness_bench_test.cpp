@@ -103,9 +103,15 @@ TEST(RobustnessBenchTest, RefinementRunsANominalPhaseThenTheRobustOneFromItsBest
   std::ostringstream progress;
   RobustnessBenchOptions o = Tiny();
   o.budget = 24;
-  o.methods = {"refine=8"};
+  o.methods = {"refine=8", "refine=8 optimizer.sigma0=0.05"};
   const nlohmann::json r = RunRobustnessBench(o, std::nullopt, &progress);
   const nlohmann::json& row = r["methods"][1];
+  // The second method refines the same nominal phase: learned once, paid for by both.
+  const std::string log = progress.str();
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 4) << log;
+  EXPECT_EQ(r["methods"][2]["method"], "robust (refine=8, optimizer.sigma0=0.05)");
+  EXPECT_EQ(r["methods"][2]["evaluations"], row["evaluations"]);
+  EXPECT_NE(r["methods"][2]["scores"], row["scores"]);
   EXPECT_EQ(row["method"], "robust (refine=8)");
   EXPECT_NE(progress.str().find("the nominal phase of refine, 8 evaluations"), std::string::npos)
       << progress.str();
