@@ -1,8 +1,10 @@
 // `evogait bench robustness`.
 //
-// - The two runs: the robot's defaults with --budget and seed s (1..--seeds), one with its
-//   default fitness, one with fitness `robust` (M as its default, 3) over the worlds' friction,
-//   mass and gain ranges and the latency fixed ([latency, latency]).
+// - The runs: the robot's defaults with --budget and seed s (1..--seeds), one with its default
+//   fitness, learned once, and one per method with fitness `robust` (M as its default, 3) over
+//   the worlds' friction, mass and gain ranges and the latency fixed ([latency, latency]), the
+//   method's settings on top; a refinement (seed 002 4.2) learns a nominal phase first and
+//   refines its best.
 // - The worlds: --worlds draws of friction, mass and gain from the ranges, from --world-seed
 //   alone, so that both gaits (and every seed's) meet the same worlds; each world is a
 //   Randomization whose ranges are that one point, with the fixed latency.
