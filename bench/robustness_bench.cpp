@@ -341,7 +341,10 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
       }
     }
   }
-  const Scored a = Combine(nominal.scored), b = Combine(methods[0].scored);
+  // The first method's row is the result's "robust"; two recorded runs have no rows to show.
+  const Scored a = Combine(nominal.scored);
+  const nlohmann::json nominal_row = MethodJson(nominal, nullptr);
+  const nlohmann::json first = MethodJson(methods[0], &a);
   nlohmann::json per_seed = nlohmann::json::array();
   for (size_t i = 0; i < nominal.scored.size(); ++i) {
     per_seed.push_back(
@@ -349,8 +352,9 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
   }
   nlohmann::json rows = nlohmann::json::array();
   if (!recorded) {
-    rows.push_back(MethodJson(nominal, nullptr));
-    for (const MethodRuns& m : methods) rows.push_back(MethodJson(m, &a));
+    rows.push_back(nominal_row);
+    rows.push_back(first);
+    for (size_t k = 1; k < methods.size(); ++k) rows.push_back(MethodJson(methods[k], &a));
   }
   return {
       {"robot", robot},
@@ -361,11 +365,11 @@ nlohmann::json RunRobustnessBench(const RobustnessBenchOptions& o,
        {{"friction", o.friction}, {"mass", o.mass}, {"gain", o.gain}, {"latency_s", o.latency}}},
       {"budget", recorded ? nlohmann::json(nullptr) : nlohmann::json(o.budget)},
       {"seeds", recorded ? 0 : o.seeds},
-      {"nominal", GaitJson(a)},
-      {"robust", GaitJson(b)},
-      {"retention", Ratio(b.worst, b.nominal)},
-      {"nominal_retention", Ratio(a.worst, a.nominal)},
-      {"speed_share", Ratio(b.nominal, a.nominal)},
+      {"nominal", nominal_row["scores"]},
+      {"robust", first["scores"]},
+      {"retention", first["retention"]},
+      {"nominal_retention", nominal_row["retention"]},
+      {"speed_share", first["speed_share"]},
       {"methods", rows},
       {"per_seed", per_seed}};
 }

@@ -106,14 +106,14 @@ ModelPtr LoadFromFile(const std::filesystem::path& path) {
   return ModelPtr(m);
 }
 
-namespace {
-
-void Elements(tinyxml2::XMLElement* e, std::vector<tinyxml2::XMLElement*>* all) {
-  for (; e; e = e->NextSiblingElement()) {
-    all->push_back(e);
-    Elements(e->FirstChildElement(), all);
+void Elements(tinyxml2::XMLElement* e, std::vector<tinyxml2::XMLElement*>* out) {
+  for (tinyxml2::XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+    out->push_back(c);
+    Elements(c, out);
   }
 }
+
+namespace {
 
 // An asset folder as MuJoCo 2.2.2 reads it: the model's folder, then the attribute, then the
 // file name, concatenated; hence the trailing separator.

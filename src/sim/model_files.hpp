@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+namespace tinyxml2 {
+class XMLElement;
+}
+
 namespace evogait::sim {
 
 struct ModelDeleter {
@@ -31,6 +35,9 @@ ModelPtr LoadFromText(const std::string& text, const std::string& vfs_name,
                       const std::string& shown_name, std::string* saved = nullptr);
 // Loads an MJCF file (its meshes and includes resolve against its folder).
 ModelPtr LoadFromFile(const std::filesystem::path& path);
+
+// Every element below `e` (not `e` itself), in document order.
+void Elements(tinyxml2::XMLElement* e, std::vector<tinyxml2::XMLElement*>* out);
 
 // MJCF `text` read from `model` made to load from anywhere, as a recorded model does (under a
 // bare name, from whatever the working folder is): relative compiler meshdir and texturedir and

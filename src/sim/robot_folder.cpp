@@ -83,13 +83,6 @@ void Parse(XMLDocument* doc, const std::string& text, const std::string& file) {
   }
 }
 
-void Elements(XMLElement* e, std::vector<XMLElement*>* out) {
-  for (XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
-    out->push_back(c);
-    Elements(c, out);
-  }
-}
-
 // The name WithNames marks an unnamed element with while it asks MuJoCo for its id.
 constexpr std::string_view kMark = "evogait_mark_";
 
@@ -123,7 +116,7 @@ std::string WithNames(const std::string& text, const std::vector<Naming>& naming
   XMLDocument doc;
   Parse(&doc, text, model.string());
   std::vector<XMLElement*> all, marked;
-  Elements(doc.RootElement(), &all);
+  sim::Elements(doc.RootElement(), &all);
   for (XMLElement* e : all) {
     const std::string tag = e->Name();
     if (e->Attribute("name")) continue;
@@ -179,7 +172,7 @@ void ReferencedFiles(const fs::path& file, const fs::path& base, const std::stri
   XMLDocument doc;
   Parse(&doc, sim::ReadFile(file, "the model"), file.string());
   std::vector<XMLElement*> all;
-  Elements(doc.RootElement(), &all);
+  sim::Elements(doc.RootElement(), &all);
   std::string meshdir, texturedir;
   for (const XMLElement* e : all) {
     if (std::strcmp(e->Name(), "compiler") != 0) continue;
@@ -442,7 +435,7 @@ RobotFolder RobotFolderOf(const fs::path& model, const std::vector<double>& pose
     const char* meshdir = compiler ? compiler->Attribute("meshdir") : nullptr;
     if (meshdir) {
       std::vector<XMLElement*> all;
-      Elements(doc.RootElement(), &all);
+      sim::Elements(doc.RootElement(), &all);
       for (XMLElement* e : all) {
         const char* file = e->Attribute("file");
         if (std::strcmp(e->Name(), "mesh") == 0 && file) {

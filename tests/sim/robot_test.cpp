@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../test_util.hpp"
 #include "test_models.hpp"
 
 namespace evogait {
@@ -100,12 +101,12 @@ TEST(Robot, LoadsFromPathAndByBuiltInName) {
     EXPECT_STREQ(e.what(), "unknown robot 'tinyy' (built-in: tiny); did you mean 'tiny'?");
   }
   // A folder of the built-in's name in the working folder does not shadow it; ./tiny names it.
-  const std::filesystem::path cwd = std::filesystem::current_path();
-  std::filesystem::create_directories(t.dir / "work" / "tiny");
-  std::filesystem::current_path(t.dir / "work");
-  EXPECT_EQ(Robot::Load("tiny")->joints().size(), 8u);
-  EXPECT_THROW(Robot::Load("./tiny"), std::invalid_argument);  // the empty folder
-  std::filesystem::current_path(cwd);
+  {
+    std::filesystem::create_directories(t.dir / "work" / "tiny");
+    test::InFolder work(t.dir / "work");
+    EXPECT_EQ(Robot::Load("tiny")->joints().size(), 8u);
+    EXPECT_THROW(Robot::Load("./tiny"), std::invalid_argument);  // the empty folder
+  }
   if (old)
     setenv("EVOGAIT_DATA", saved.c_str(), 1);
   else
